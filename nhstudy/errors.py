@@ -2,12 +2,14 @@
 from __future__ import annotations
 
 import difflib
+import reprlib
 from dataclasses import dataclass
 from pathlib import Path
 
-import yaml
+from .yaml_reader import MAX_FILE_BYTES, ReadError, read_yaml
 
-__all__ = ["Problem", "InputError", "Problems", "load_yaml", "did_you_mean", "NHStudyError"]
+__all__ = ["Problem", "InputError", "Problems", "load_yaml", "did_you_mean", "NHStudyError", "brief", "key_text",
+           "MAX_FILE_BYTES"]
 
 
 class NHStudyError(Exception):
@@ -38,34 +40,6 @@ class InputError(NHStudyError):
         super().__init__("\n".join(str(p) for p in self.problems))
 
 
-class _LineLoader(yaml.SafeLoader):
-    """SafeLoader that remembers the line of every mapping key and sequence item."""
-
-
-def _construct_mapping(loader, node, deep=False):
-    mapping = {}
-    lines = {}
-    for key_node, value_node in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        if isinstance(key, (list, dict)):
-            raise yaml.constructor.ConstructorError(None, None, "a mapping key must be a plain value",
-                                                    key_node.start_mark)
-        mapping[key] = loader.construct_object(value_node, deep=True)
-        lines[key] = key_node.start_mark.line + 1
-    loader._lines[id(mapping)] = lines
-    return mapping
-
-
-def _construct_sequence(loader, node, deep=False):
-    seq = [loader.construct_object(child, deep=True) for child in node.value]
-    loader._lines[id(seq)] = {i: child.start_mark.line + 1 for i, child in enumerate(node.value)}
-    return seq
-
-
-_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
-
-
 class Document:
     """A parsed YAML file that knows the line of each key."""
 
@@ -78,41 +52,37 @@ class Document:
         return self._lines.get(id(container), {}).get(key)
 
 
-MAX_FILE_BYTES = 2_000_000
-
-
 def load_yaml(path) -> Document:
-    """Read a YAML file safely (no tags, no code), keeping line numbers."""
+    """Read a YAML file safely and within bounds (nhstudy.yaml_reader: no tags, no code, a capped
+    size, nesting, alias expansion and number length, no duplicate keys), keeping line numbers."""
     path = Path(path)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise InputError([Problem(str(path), "", "file not found")]) from None
-    except OSError as exc:
-        raise InputError([Problem(str(path), "", f"cannot be read: {exc.strerror}")]) from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError([Problem(str(path), "", f"file of {len(raw)} bytes is larger than the limit "
-                                                 f"{MAX_FILE_BYTES}")])
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError([Problem(str(path), "", "is not UTF-8 text")]) from None
-    loader = _LineLoader(text)
-    loader._lines = {}
-    try:
-        data = loader.get_single_data()
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else None
-        msg = getattr(exc, "problem", None) or str(exc)
-        raise InputError([Problem(str(path), "", f"is not valid YAML: {msg}", line)]) from None
-    finally:
-        loader.dispose()
-    return Document(path, data, loader._lines)
+        data, lines = read_yaml(path)
+    except ReadError as exc:
+        raise InputError([Problem(str(path), "", message, line) for message, line in exc.items]) from None
+    return Document(path, data, lines)
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict, _REPR.maxset = 3, 6, 6, 6, 6
+_REPR.maxstring, _REPR.maxother, _REPR.maxlong = 120, 120, 60
+
+
+def brief(value) -> str:
+    """repr() of untrusted YAML data, bounded: aliases can make a small file a huge nested list, and
+    a message must never cost more than its own length."""
+    return _REPR.repr(value)
+
+
+def key_text(key) -> str:
+    """A mapping key as it appears in a YAML path: the name itself, or a bounded repr."""
+    return key if isinstance(key, str) and len(key) <= 120 else brief(key)
 
 
 def did_you_mean(word: str, choices) -> str:
-    close = difflib.get_close_matches(str(word), list(choices), n=1, cutoff=0.6)
+    if not isinstance(word, (str, int, float)) or len(str(word)) > 100:
+        return ""
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
@@ -123,9 +93,19 @@ class Problems:
         self.doc = doc
         self.items: list[Problem] = []
 
+    MAX_MESSAGE = 2000
+
     def add(self, path: str, message: str, container=None, key=None, line=None):
         if container is not None:
-            line = self.doc.line(container, key)
+            try:
+                line = self.doc.line(container, key)
+            except TypeError:          # an unhashable key (a list where a name belongs)
+                line = None
+        path, message = str(path), str(message)
+        if len(path) > 200:
+            path = path[:200] + "..."
+        if len(message) > self.MAX_MESSAGE:
+            message = message[:self.MAX_MESSAGE] + " ..."
         self.items.append(Problem(str(self.doc.path), path, message, line))
 
     def raise_if_any(self):
@@ -135,8 +115,8 @@ class Problems:
     def check_keys(self, mapping: dict, path: str, allowed, required=()):
         for key in mapping:
             if key not in allowed:
-                where = f"{path}.{key}" if path else str(key)
-                self.add(where, f"unknown key '{key}'{did_you_mean(key, allowed)}; expected one of "
+                where = f"{path}.{key_text(key)}" if path else key_text(key)
+                self.add(where, f"unknown key '{key_text(key)}'{did_you_mean(key, allowed)}; expected one of "
                                 f"{', '.join(allowed)}", mapping, key)
         for key in required:
             if key not in mapping:

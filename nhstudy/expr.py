@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import ast
 import keyword
+import unicodedata
 from functools import lru_cache
 
 import sympy as sp
@@ -20,7 +21,7 @@ from sympy.printing.str import StrPrinter
 
 __all__ = [
     "ExprError", "parse", "to_text", "sym", "vel", "acc", "TIME", "FUNCTIONS",
-    "MAX_LENGTH", "is_velocity", "velocity_of",
+    "MAX_LENGTH", "is_velocity", "velocity_of", "not_real_at",
 ]
 
 MAX_LENGTH = 20_000
@@ -70,18 +71,23 @@ def velocity_of(s: sp.Symbol) -> str:
     return s.name[4:-1]
 
 
-def parse(text, *, allow_dot: bool = True) -> sp.Expr:
-    """Parse ``text`` into a sympy expression, or raise :class:`ExprError`."""
+def parse(text, *, allow_dot: bool = True, max_length: int = MAX_LENGTH) -> sp.Expr:
+    """Parse ``text`` into a sympy expression, or raise :class:`ExprError`.
+
+    ``max_length`` is for nhstudy's own cache entries (large derived expressions); every other
+    limit is the same for them as for a user's file."""
     if isinstance(text, bool):
         raise ExprError(f"found the boolean {text!r}; expected a number or an expression")
     if isinstance(text, (int, float)):
         return _number(text)
     if not isinstance(text, str):
-        raise ExprError(f"found {type(text).__name__} {text!r}; expected an expression string")
-    if len(text) > MAX_LENGTH:
-        raise ExprError(f"expression of {len(text)} characters is longer than the limit of {MAX_LENGTH}")
+        from .errors import brief
+        raise ExprError(f"found {type(text).__name__} {brief(text)}; expected an expression string")
+    if len(text) > max_length:
+        raise ExprError(f"expression of {len(text)} characters is longer than the limit of {max_length}")
     if not text.strip():
         raise ExprError("found an empty expression; expected e.g. 'm*g*y'")
+    _ascii(text)
     kw = next((w for w in _words(text) if keyword.iskeyword(w)), None)
     if kw:
         raise ExprError(f"'{kw}' is a reserved word and cannot be a name; use another name such as '{kw}_'")
@@ -94,7 +100,80 @@ def parse(text, *, allow_dot: bool = True) -> sp.Expr:
     result = _Walker(allow_dot).visit(tree.body, 0)
     if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise ExprError("the expression is undefined (a division by zero or an infinite value)")
+    _check_result(result)
     return result
+
+
+def _ascii(text):
+    """Names are ASCII: Python would NFKC-normalise a Unicode name (bold 𝐭 becomes time t)."""
+    for col, ch in enumerate(text, 1):
+        if ord(ch) > 127:
+            name = unicodedata.name(ch, "")
+            folded = unicodedata.normalize("NFKC", ch)
+            hint = (f"; it would read as '{folded}': write '{folded}' if that is meant" if folded.isascii()
+                    and folded.strip() else "")
+            raise ExprError(f"non-ASCII character '{ch}' (U+{ord(ch):04X}{' ' + name if name else ''}) at column "
+                            f"{col}; names are ASCII letters, digits and _{hint}")
+
+
+def _check_result(e):
+    """Refuse what is not a real expression of real symbols, or too large an integer power (after
+    sympy combined nested powers, such as ((x**8)**8)**8)."""
+    if e.has(sp.I):
+        raise ExprError("the expression is not real (it evaluates to a complex number, such as sqrt(-1) or "
+                        "log(-1)); expected a real expression")
+    for sub in sp.preorder_traversal(e):
+        if sub.is_Pow:
+            if sub.exp.is_Number and abs(sub.exp) > MAX_POWER:
+                raise ExprError(f"the power {sub.exp} (after combining nested powers) is larger than the "
+                                f"limit {MAX_POWER}")
+            if not sub.exp.is_integer and _never_nonnegative(sub.base):
+                raise ExprError(f"{to_text(sub)} is not a real number" if sub.base.is_number else
+                                f"{to_text(sub)} is not real for any real values of its names (the base is "
+                                f"negative)")
+        elif isinstance(sub, sp.log) and _never_positive(sub.args[0]):
+            raise ExprError(f"{to_text(sub)} is not real for any real values of its names")
+        elif isinstance(sub, sp.Function) and sub.is_number:
+            value = sub.evalf(15)
+            if value.has(sp.I) or not value.is_real:
+                raise ExprError(f"{to_text(sub)} is not a real number")
+
+
+def _small(e, limit=60):
+    for k, _ in enumerate(sp.preorder_traversal(e)):
+        if k >= limit:
+            return False
+    return True
+
+
+def _never_nonnegative(base):
+    return _small(base) and base.is_negative is True
+
+
+def _never_positive(arg):
+    return _small(arg) and arg.is_nonpositive is True
+
+
+def not_real_at(expr, values: dict) -> str | None:
+    """Why a part of ``expr`` that depends on parameters only is not a real, finite number at their
+    ``values`` ({name: float}), or None. (Parts that depend on the state are watched while
+    integrating: nhstudy.simulate leaves the domain with a recorded failure.)"""
+    for sub in sp.preorder_traversal(expr):
+        if sub.is_Atom or not (sub.is_Pow or isinstance(sub, sp.Function)):
+            continue
+        names = sub.free_symbols
+        if not names or any(s.name not in values for s in names):
+            continue
+        at = sub.xreplace({s: sp.Float(values[s.name]) for s in names})
+        try:
+            v = complex(at.evalf(15))
+        except (TypeError, ValueError, OverflowError):
+            v = complex("nan")
+        if v.imag != 0 or v.real != v.real or abs(v.real) == float("inf"):
+            shown = ", ".join(f"{s.name} = {values[s.name]:g}" for s in sorted(names, key=lambda s: s.name))
+            what = "not real" if v.imag != 0 and v.real == v.real else "not finite"
+            return f"{to_text(sub)} is {what} at the parameter values ({shown})"
+    return None
 
 
 def _words(text):
@@ -159,23 +238,36 @@ class _Walker:
             return operand
         raise ExprError(f"operator '{_describe(node)}' is not allowed; expected + - * / **")
 
+    def _chain(self, node, depth, kinds):
+        """a + b - c + ... (or a * b / c ...) as one n-ary sum (product): a long sum is a chain of
+        ast nodes as deep as it has terms, but not a deep expression."""
+        items = []
+        while isinstance(node, ast.BinOp) and type(node.op) in kinds:
+            items.append((type(node.op), node.right))
+            node = node.left
+        args = [self.visit(node, depth)]
+        for kind, right in reversed(items):
+            value = self.visit(right, depth)
+            if kind is ast.Sub:
+                value = -value
+            elif kind is ast.Div:
+                if value == 0:
+                    raise ExprError("division by zero")
+                value = 1 / value
+            args.append(value)
+        return sp.Add(*args) if kinds[0] is ast.Add else sp.Mul(*args)
+
     def visit_BinOp(self, node, depth):
         ops = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
         kind = type(node.op)
         if kind not in ops:
             raise ExprError(f"operator '{_OPNAMES.get(kind, kind.__name__)}' is not allowed; expected + - * / **")
+        if kind in (ast.Add, ast.Sub):
+            return self._chain(node, depth, (ast.Add, ast.Sub))
+        if kind in (ast.Mult, ast.Div):
+            return self._chain(node, depth, (ast.Mult, ast.Div))
         left = self.visit(node.left, depth)
         right = self.visit(node.right, depth)
-        if kind is ast.Add:
-            return left + right
-        if kind is ast.Sub:
-            return left - right
-        if kind is ast.Mult:
-            return left * right
-        if kind is ast.Div:
-            if right == 0:
-                raise ExprError("division by zero")
-            return left / right
         # power: refuse huge integer powers before sympy computes them
         if right.is_Number and abs(right) > MAX_POWER:
             raise ExprError(f"exponent {right} is larger than the limit {MAX_POWER}")

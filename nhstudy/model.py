@@ -3,17 +3,20 @@ from __future__ import annotations
 
 import hashlib
 import keyword
+import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import sympy as sp
 
-from .errors import InputError, Problem, Problems, did_you_mean, load_yaml
-from .expr import FUNCTIONS, ExprError, is_velocity, parse, sym, to_text, vel, velocity_of
+from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text, load_yaml
+from .derive.budget import size_problem
+from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
 from .resources import find_bundled
 
-__all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file"]
+__all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file",
+           "generated_name"]
 
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 IDENT_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -59,6 +62,26 @@ class Symmetry:
 _QUANTITIES: dict = {}
 
 
+def generated_name(name, coordinates, constraints, quantities=None) -> str | None:
+    """What nhstudy itself calls ``name`` (a momentum p_<coordinate>, a multiplier
+    lambda_<constraint>, time, pi or a named kinematic quantity of the body form), or None. A
+    declared name equal to one of these would silently mean two things (a parameter p_x made the
+    Hamiltonian 0), so it is refused."""
+    if not isinstance(name, str):
+        return None
+    if name == "t":
+        return "time"
+    if name == "pi":
+        return "the number pi"
+    if name.startswith("p_") and name[2:] in coordinates:
+        return f"the momentum conjugate to the coordinate {name[2:]}"
+    if name.startswith("lambda_") and name[7:] in constraints:
+        return f"the multiplier of the constraint {name[7:]}"
+    if quantities is not None and quantities.is_name(name):
+        return "a named kinematic quantity of the body form (w_F_i, e_F_i_G_j, r_P_i, v_P_i)"
+    return None
+
+
 @dataclass(frozen=True)
 class Model:
     """The symbolic system, exactly as declared (nothing substituted yet). Never mutated."""
@@ -95,6 +118,25 @@ class Model:
             from .bodies.quantities import Quantities
             hit = _QUANTITIES[key] = (self.body_spec, Quantities(self.body_spec, self.coordinates))
         return hit[1]
+
+    def generated_name(self, name) -> str | None:
+        """What nhstudy calls ``name`` in this system's derived quantities, or None (see
+        :func:`generated_name`)."""
+        cons = [h.name for h in self.holonomic] + [c.name for c in self.nonholonomic]
+        return generated_name(name, self.coordinates, cons, self.quantities)
+
+    def expressions(self):
+        """(YAML path, expression) of everything the file declares (for checks at parameter values)."""
+        yield "kinetic", self.kinetic
+        yield "potential", self.potential
+        for i, h in enumerate(self.holonomic):
+            yield f"constraints.holonomic.{h.name}", h.expr
+        for c in self.nonholonomic:
+            yield f"constraints.nonholonomic.{c.name}", c.expr
+        for k, e in self.forces.items():
+            yield f"forces.{k}", e
+        for k, e in self.invariants.items():
+            yield f"invariants.{k}", e
 
     @property
     def written_kinetic(self) -> sp.Expr:
@@ -133,8 +175,8 @@ class Model:
         bad = [Problem(self.path, f"parameters.{k}", f"unknown parameter '{k}'{did_you_mean(k, known)}; "
                        f"the system declares {', '.join(sorted(known)) or 'none'}") for k in values if k not in known]
         for k, v in values.items():
-            if k in known and (isinstance(v, bool) or not isinstance(v, (int, float))):
-                bad.append(Problem(self.path, f"parameters.{k}", f"found {v!r}; expected a number"))
+            if k in known and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
+                bad.append(Problem(self.path, f"parameters.{k}", f"found {brief(v)}; expected a finite number"))
         if bad:
             raise InputError(bad)
         params = tuple(replace(p, value=float(values[p.name])) if p.name in values else p for p in self.parameters)
@@ -188,30 +230,35 @@ def _build(doc) -> Model:
 
     name = data.get("name", "")
     if "name" in data and (not isinstance(name, str) or not NAME_RE.match(name)):
-        P.add("name", f"found {name!r}; expected an identifier of lowercase letters, digits and _", data, "name")
+        P.add("name", f"found {brief(name)}; expected an identifier of lowercase letters, digits and _", data, "name")
+        name = name if isinstance(name, str) else ""
     title = data.get("title", name)
     source = data.get("source", "")
+    title, source = (title if isinstance(title, str) else name), (source if isinstance(source, str) else "")
     for key in ("title", "source"):
         if key in data and not isinstance(data[key], str):
-            P.add(key, f"found {data[key]!r}; expected a string", data, key)
+            P.add(key, f"found {brief(data[key])}; expected a string", data, key)
 
     # -- coordinates
+    before_coords = len(P.items)
     coords = data.get("coordinates", [])
     if not isinstance(coords, list) or not coords:
         if "coordinates" in data:
-            P.add("coordinates", f"found {coords!r}; expected a non-empty list of names such as [x, y, phi]",
+            P.add("coordinates", f"found {brief(coords)}; expected a non-empty list of names such as [x, y, phi]",
                   data, "coordinates")
         coords = []
     clean = []
     for i, c in enumerate(coords):
         if not isinstance(c, str) or not IDENT_RE.match(c) or keyword.iskeyword(c) or c in RESERVED:
-            hint = f"; '{c}' is reserved" if c in RESERVED or (isinstance(c, str) and keyword.iskeyword(c)) else ""
-            P.add(f"coordinates[{i}]", f"found {c!r}; expected a name of letters, digits and _{hint}", coords, i)
+            reserved = isinstance(c, str) and (c in RESERVED or keyword.iskeyword(c))
+            hint = f"; '{c}' is reserved" if reserved else ""
+            P.add(f"coordinates[{i}]", f"found {brief(c)}; expected a name of letters, digits and _{hint}", coords, i)
         elif c in clean:
             P.add(f"coordinates[{i}]", f"coordinate '{c}' is declared twice", coords, i)
         else:
             clean.append(c)
     coords = clean
+    coords_ok = len(P.items) == before_coords
 
     # -- parameters
     params = []
@@ -219,12 +266,13 @@ def _build(doc) -> Model:
     if not isinstance(raw_params, dict):
         P.add("parameters", f"found {type(raw_params).__name__}; expected a mapping name: value", data, "parameters")
         raw_params = {}
+    declared_bad = set()          # parameters with a bad value: reported once, not again where used
     for pname, spec in raw_params.items():
-        where = f"parameters.{pname}"
+        where = f"parameters.{key_text(pname)}"
         if not isinstance(pname, str) or not IDENT_RE.match(pname) or keyword.iskeyword(pname) or pname in RESERVED:
             extra = " (a reserved word: choose another name)" if isinstance(pname, str) and (
                 keyword.iskeyword(pname) or pname in RESERVED) else ""
-            P.add(where, f"found the name {pname!r}{extra}; expected a name of letters, digits and _",
+            P.add(where, f"found the name {brief(pname)}{extra}; expected a name of letters, digits and _",
                   raw_params, pname)
             continue
         if pname in coords:
@@ -237,13 +285,22 @@ def _build(doc) -> Model:
             value = spec.get("value", 0)
             desc, unit = spec.get("description"), spec.get("unit")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            P.add(where, f"found {value!r}; expected a number, or a mapping with value/description/unit",
+            P.add(where, f"found {brief(value)}; expected a number, or a mapping with value/description/unit",
                   raw_params, pname)
+            declared_bad.add(pname)
             continue
+        if not math.isfinite(value):
+            P.add(where, f"found {value}; expected a finite number", raw_params, pname)
+            declared_bad.add(pname)
+            continue
+        for k, v in (("description", desc), ("unit", unit)):
+            if v is not None and not isinstance(v, (str, int, float)):
+                P.add(f"{where}.{k}", f"found {brief(v)}; expected a string", spec, k)
         params.append(Parameter(pname, float(value), None if desc is None else str(desc),
                                 None if unit is None else str(unit)))
-    pnames = {p.name for p in params}
+    pnames = {p.name for p in params} | declared_bad
 
+    params_values = {p.name: p.value for p in params}
     positions = set(coords) | pnames | {"t"}
     everything = positions | {f"dot({c})" for c in coords}
 
@@ -258,6 +315,11 @@ def _build(doc) -> Model:
             e = parse(text, allow_dot=allow_dot)
         except ExprError as exc:
             P.add(where, f"{exc} (found {text!r})" if isinstance(text, str) and len(text) < 80 else str(exc),
+                  container, key)
+            return None
+        unreal = not_real_at(e, params_values) or size_problem(e)
+        if unreal:
+            P.add(where, unreal if "multiplied out" in unreal else f"{unreal}; expected an expression that is real",
                   container, key)
             return None
         names = allowed if allowed is not None else everything
@@ -275,7 +337,9 @@ def _build(doc) -> Model:
             P.add(where, f"may not depend on {', '.join(disallowed)}", container, key)
         return e
 
+    before_kinetic = len(P.items)
     kinetic = expr_at(data, "kinetic", "kinetic", required=not has_bodies)
+    kinetic_ok = coords_ok and len(P.items) == before_kinetic and not declared_bad
     potential = expr_at(data, "potential", "potential", allow_dot=False, required=False)
     if potential is None:
         potential = sp.Integer(0)
@@ -288,10 +352,8 @@ def _build(doc) -> Model:
             kinetic = hand_kinetic + generated.kinetic
             potential = potential + generated.potential
             elements, described = generated.elements, dict(generated.description)
-    if kinetic is not None:
-        vels = [vel(c) for c in coords]
-        if kinetic.free_symbols and all(kinetic.diff(v) == 0 for v in vels):
-            P.add("kinetic", "the kinetic energy does not depend on any velocity dot(q)", data, "kinetic")
+    if kinetic is not None and not has_bodies and kinetic_ok:
+        _check_kinetic(P, data, kinetic, coords, params_values)
 
     # -- constraints
     cons = data.get("constraints", {}) or {}
@@ -439,6 +501,23 @@ def _build(doc) -> Model:
         if e is not None:
             invariants[iname] = qty.expand(e) if allowed else e
 
+    if kinetic is not None and not has_bodies and not P.items:
+        _check_mass_rows(P, data, kinetic, coords, holo, nonholo, params_values)
+    cnames = [h.name for h in holo] + [c.name for c in nonholo]
+    quantities = None
+    if generated is not None:
+        from .bodies.quantities import Quantities
+        quantities = Quantities(body_spec, coords)
+    for section, names in (("coordinates", coords), ("parameters", [p.name for p in params]),
+                           ("invariants", list(invariants))):
+        container = data.get(section)
+        for i, n in enumerate(names):
+            why = generated_name(n, coords, cnames, quantities)
+            if why and n not in ("t", "pi"):
+                P.add(f"{section}.{n}" if section != "coordinates" else f"coordinates[{coords.index(n)}]",
+                      f"'{n}' is the name nhstudy gives to {why}; a declared name may not be one of them (it "
+                      f"would mean two things): rename it", container, n if section != "coordinates" else
+                      coords.index(n))
     P.raise_if_any()
     digest = hashlib.sha256(Path(doc.path).read_bytes()).hexdigest()
     return Model(name=name, title=str(title), source=str(source), path=str(doc.path), sha256=digest,
@@ -448,7 +527,61 @@ def _build(doc) -> Model:
                  body_spec=body_spec if generated is not None else None)
 
 
+def _check_kinetic(P, data, T, coords, values):
+    """T is a quadratic form in the velocities plus terms linear in them and terms without them,
+    with a quadratic part that is not zero (a kinetic energy linear in the velocities has a zero mass
+    matrix; one of higher degree has no mass matrix at all)."""
+    vels = [vel(c) for c in coords]
+    used = [v for v in vels if T.has(v)]
+    if not used:
+        P.add("kinetic", f"found {to_text(T)[:80]}, which does not depend on any velocity; expected a "
+                         f"kinetic energy quadratic in {', '.join(v.name for v in vels) or 'the velocities'}",
+              data, "kinetic")
+        return
+    quadratic = False
+    for i, v in enumerate(used):
+        for w in used[i:]:
+            h = sp.diff(T, v, w)
+            left = sorted(s.name for s in h.free_symbols if is_velocity(s))
+            if left:
+                P.add("kinetic", f"must be quadratic in the velocities (a quadratic form plus terms linear in "
+                                 f"them), but d2T/d{v.name}d{w.name} still contains {', '.join(left)}: a term of "
+                                 f"higher degree, or a function of a velocity", data, "kinetic")
+                return
+            quadratic = quadratic or h != 0
+    if not quadratic:
+        P.add("kinetic", "is linear in the velocities, so the mass matrix d2T/du2 is zero; expected a kinetic "
+                         "energy with a quadratic part such as m/2*dot(x)**2", data, "kinetic")
+
+
+def _check_mass_rows(P, data, T, coords, holo, nonholo, values):
+    """A velocity that T does not involve (at the parameter values) and that no constraint ties to the
+    others makes the mass matrix singular everywhere: refused here rather than when integrating."""
+    subs = {sym(k): sp.Float(v) for k, v in values.items()}
+    eliminated = {h.eliminate: h.solution for h in holo if h.eliminate}
+    elim_vels = [vel(c) for c, sol in eliminated.items()]
+    for c in coords:
+        if c in eliminated:
+            continue
+        v = vel(c)
+        row = [sp.diff(T, v, vel(d)).xreplace(subs) for d in coords]
+        if any(r != 0 for r in row):
+            continue
+        if any(T.has(ev) and sol.has(sym(c)) for ev, sol in zip(elim_vels, eliminated.values())):
+            continue
+        tied = any(n.expr.has(v) for n in nonholo) or any(h.expr.has(sym(c)) for h in holo if not h.eliminate)
+        if tied:
+            continue
+        at = " at the parameter values" if any(sp.diff(T, v, vel(d)) != 0 for d in coords) else ""
+        P.add("kinetic", f"does not involve dot({c}){at}, and no constraint determines it: the mass matrix is "
+                         f"singular (a zero mass or inertia?); expected every velocity in the kinetic energy",
+              data, "kinetic")
+
+
 def _solve_elimination(P, item, where, e, target, coords, eliminated):
+    if not isinstance(target, str):
+        P.add(f"{where}.eliminate", f"found {brief(target)}; expected the name of a coordinate", item, "eliminate")
+        return None
     if target not in coords:
         P.add(f"{where}.eliminate", f"'{target}' is not a coordinate{did_you_mean(target, coords)}", item,
               "eliminate")

@@ -136,7 +136,8 @@ def test_oversized_submission_is_refused(tmp_path):
 
 
 def test_yaml_aliases_do_not_blow_up(tmp_path):
-    # 9^8 = 43 million strings if expanded: the answers are refused by shape, never printed in full
+    # 9^8 = 43 million strings if expanded: the file is refused when read (nhstudy.yaml_reader bounds
+    # the alias expansion), never expanded or printed in full
     lines = ["student: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
     for k, (name, prev) in enumerate(zip("bcdefgh", "abcdefg")):
         lines.append(f"x{k}: &{name} [" + ", ".join([f"*{prev}"] * 9) + "]")
@@ -145,7 +146,7 @@ def test_yaml_aliases_do_not_blow_up(tmp_path):
     src = BASE + "  - {id: energy, points: 1, prompt: E, check: {matrix: energy}}\n"
     rec = grade_submission(load_assignment(write(tmp_path, src)), f)
     assert [q["verdict"] for q in rec["questions"]] == ["invalid", "invalid"]
-    assert len(str(rec)) < 20_000 and any("expected a student id" in p for p in rec["problems"])
+    assert len(str(rec)) < 20_000 and any("aliases expand to" in p for p in rec["problems"])
 
 
 def test_expansion_estimate_is_an_upper_bound():

@@ -5,25 +5,169 @@ size and coupling of the mass matrix. Each optional form is first gated by the s
 starts from (deterministic, so the same file always gets the same forms), and then run under
 ``time_limit``, which interrupts sympy (pure Python) with SIGALRM in the main thread. Past either
 limit the form is reported as too large, with its size, instead of being waited for.
+
+Two kinds of limit share one timer:
+
+* a local budget (``time_limit(seconds, what)``) raises :class:`BudgetExceeded`, which the code
+  that set it catches and turns into a fallback ("skipped: too large", "numerical only");
+* a stage limit (``time_limit(seconds, what, stage=True)``, ``--time-limit`` on the command
+  line, :func:`stage_seconds`) raises :class:`StageTimeout`, a BaseException, so that no
+  ``except Exception`` on the way (in sympy or in nhstudy) swallows it; the stage's boundary turns
+  it into a located error or a recorded status.
+
+Limits nest: each block has its own deadline; when several have passed, the outermost one is
+raised. The timer fires again every quarter second until the block is left, so a handler that
+swallowed it once does not stop it. Where there is no SIGALRM (Windows) or the caller is not the
+main thread, blocks run without a time limit (the size gates still apply).
+
+``working_on(label)`` names what is being computed; a limit that expires says it ("while
+differentiating the kinetic energy"), so the message names the expression that grew.
 """
 from __future__ import annotations
 
+import math
 import signal
 import threading
 import time
 from contextlib import contextmanager
+from dataclasses import dataclass
 
 import sympy as sp
 
-__all__ = ["BudgetExceeded", "time_limit", "ops", "DEFAULT_SECONDS"]
+__all__ = ["BudgetExceeded", "StageTimeout", "time_limit", "ops", "DEFAULT_SECONDS", "STAGE_SECONDS",
+           "stage_seconds", "set_stage_seconds", "working_on", "current_work", "expanded_terms",
+           "MAX_EXPANDED_TERMS", "size_problem", "REFIRE_SECONDS"]
 
 DEFAULT_SECONDS = 30.0
+STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
+REFIRE_SECONDS = 0.25
+MAX_EXPANDED_TERMS = 20_000      # a written expression may not multiply out to more terms than this
+
+_stage = [STAGE_SECONDS]
+
+
+def stage_seconds() -> float:
+    """The time limit of one stage (``--time-limit``), in seconds."""
+    return _stage[0]
+
+
+def set_stage_seconds(seconds: float) -> None:
+    if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds > 0):
+        raise ValueError(f"a time limit is a positive number of seconds; found {seconds!r}")
+    _stage[0] = float(seconds)
 
 
 class BudgetExceeded(Exception):
     """A symbolic computation went past its time or size budget; the message says which."""
 
+    def __init__(self, message: str, what: str = "", seconds: float | None = None, work: str | None = None):
+        super().__init__(message)
+        self.what, self.seconds, self.work = what, seconds, work
 
+
+class StageTimeout(BaseException):
+    """A stage went past its time limit (``--time-limit``); the message names the stage and what it
+    was working on."""
+
+    def __init__(self, message: str, what: str = "", seconds: float | None = None, work: str | None = None):
+        super().__init__(message)
+        self.what, self.seconds, self.work = what, seconds, work
+
+
+# -- what is being computed ------------------------------------------------------------------------
+_work: list = []
+
+
+@contextmanager
+def working_on(label: str):
+    """Name the computation inside the block for a time limit's message."""
+    _work.append(label)
+    try:
+        yield
+    finally:
+        _work.pop()
+
+
+def current_work() -> str | None:
+    return _work[-1] if _work else None
+
+
+# -- the timer -------------------------------------------------------------------------------------
+@dataclass
+class _Deadline:
+    at: float
+    what: str
+    seconds: float
+    stage: bool
+    foreign: object = None        # a handler installed before ours (e.g. the grading time limit)
+    interval: float = 0.0
+
+
+_active: list = []
+_saved = {}
+
+
+def _arm():
+    if not _active:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        return
+    now = time.monotonic()
+    left = min(d.at for d in _active) - now
+    signal.setitimer(signal.ITIMER_REAL, left if left > 1e-3 else REFIRE_SECONDS)
+
+
+def _on_alarm(signum, frame):
+    now = time.monotonic()
+    expired = [d for d in _active if d.at <= now + 1e-4]
+    _arm()
+    if not expired:
+        return
+    d = expired[0]                       # the outermost: a stage beats a local budget inside it
+    if d.foreign is not None:
+        if callable(d.foreign):
+            d.foreign(signum, frame)
+        return
+    work = current_work()
+    message = f"{d.what} took longer than {d.seconds:g} s" + (f" (while {work})" if work else "")
+    raise (StageTimeout if d.stage else BudgetExceeded)(message, d.what, d.seconds, work)
+
+
+def _available() -> bool:
+    return hasattr(signal, "setitimer") and threading.current_thread() is threading.main_thread()
+
+
+@contextmanager
+def time_limit(seconds: float | None, what: str, *, stage: bool = False):
+    """Raise BudgetExceeded (StageTimeout with ``stage``) inside the block after ``seconds``.
+    With seconds None or <= 0, or off the main thread, the block runs unbounded."""
+    if not seconds or seconds <= 0 or not _available():
+        yield
+        return
+    now = time.monotonic()
+    if not _active:
+        _saved["handler"] = signal.signal(signal.SIGALRM, _on_alarm)
+        left, interval = signal.getitimer(signal.ITIMER_REAL)
+        if left > 0:               # someone else's timer: kept, and its handler called when it is due
+            _active.append(_Deadline(now + left, "", left, False, foreign=_saved["handler"], interval=interval))
+    entry = _Deadline(now + float(seconds), what, float(seconds), stage)
+    _active.append(entry)
+    _arm()
+    try:
+        yield
+    finally:
+        _active.remove(entry)
+        if any(d.foreign is None for d in _active):
+            _arm()
+        else:                      # the outermost of ours: give the timer back as it was
+            foreign = list(_active)
+            _active.clear()
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, _saved.pop("handler", signal.SIG_DFL))
+            for d in foreign:
+                signal.setitimer(signal.ITIMER_REAL, max(d.at - time.monotonic(), 1e-3), d.interval)
+
+
+# -- sizes -----------------------------------------------------------------------------------------
 def ops(*items, limit: int | None = None) -> int:
     """Operations in expressions or matrices (every entry counted); stops counting past ``limit``."""
     total = 0
@@ -36,29 +180,43 @@ def ops(*items, limit: int | None = None) -> int:
     return total
 
 
-@contextmanager
-def time_limit(seconds: float | None, what: str):
-    """Raise BudgetExceeded inside the block after ``seconds`` (main thread only; elsewhere, and
-    with seconds None or <= 0, the block runs unbounded). Nested limits keep the earliest deadline."""
-    if not seconds or seconds <= 0 or threading.current_thread() is not threading.main_thread() \
-            or not hasattr(signal, "setitimer"):
-        yield
-        return
-    previous_left, _ = signal.getitimer(signal.ITIMER_REAL)
-    if previous_left and previous_left < seconds:
-        yield                      # an outer, earlier deadline is already armed
-        return
+def expanded_terms(e, cap: int = MAX_EXPANDED_TERMS + 1) -> int:
+    """An upper estimate of the size of ``sp.expand(e)``: its number of terms, plus those of the
+    multiplied-out arguments of the functions in it (which expand on their own). Cheap: it never
+    expands anything, so ``(a + b + c + d + e)**64`` costs nothing to measure."""
+    return min(cap, _terms(e, cap) + _inner(e, cap))
 
-    def expired(signum, frame):
-        raise BudgetExceeded(f"{what} took longer than {seconds:g} s")
 
-    old = signal.signal(signal.SIGALRM, expired)
-    started = time.monotonic()
-    signal.setitimer(signal.ITIMER_REAL, seconds)
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
-        if previous_left:        # an outer limit with a later deadline: re-arm what is left of it
-            signal.setitimer(signal.ITIMER_REAL, max(1e-3, previous_left - (time.monotonic() - started)))
+def _terms(e, cap) -> int:
+    """Terms of e multiplied out, a function counting as one."""
+    if e.is_Add:
+        return min(cap, sum(_terms(a, cap) for a in e.args))
+    if e.is_Mul:
+        n = 1
+        for a in e.args:
+            n = min(cap, n * _terms(a, cap))
+        return n
+    if e.is_Pow and e.exp.is_Integer:
+        k = _terms(e.base, cap)
+        n = abs(int(e.exp))
+        return cap if k >= cap else min(cap, math.comb(n + k - 1, k - 1)) if k > 1 else 1
+    return 1
+
+
+def _inner(e, cap) -> int:
+    """Sizes of the arguments of functions (and of non-integer powers) inside e."""
+    if e.is_Atom:
+        return 0
+    if e.is_Add or e.is_Mul or (e.is_Pow and e.exp.is_Integer):
+        return min(cap, sum(_inner(a, cap) for a in e.args))
+    return min(cap, sum(expanded_terms(a, cap) for a in e.args))
+
+
+def size_problem(e, limit: int = MAX_EXPANDED_TERMS) -> str | None:
+    """Why a written expression is too large for the symbolic stages, or None."""
+    n = expanded_terms(e, limit + 1)
+    if n > limit:
+        return (f"multiplied out, this expression would have more than {limit} terms, which the symbolic "
+                f"stages cannot afford; write it in a smaller form (or introduce a coordinate or parameter "
+                f"for a repeated part)")
+    return None

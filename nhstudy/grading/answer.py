@@ -9,11 +9,11 @@ its size when multiplied out of at most :data:`MAX_EXPANDED` terms, so that a ho
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import sympy as sp
 
+from ..derive.budget import expanded_terms as _expanded_terms
 from ..errors import Problem, did_you_mean
 from ..expr import MAX_POWER, ExprError, is_velocity, parse, velocity_of
 
@@ -208,31 +208,5 @@ def _caps(e, path, container, key):
 
 
 def expanded_terms(e, cap=MAX_EXPANDED + 1) -> int:
-    """An upper estimate of the size of ``sp.expand(e)``: its number of terms, plus those of the
-    multiplied-out arguments of the functions in it (which expand on their own)."""
-    return min(cap, _terms(e, cap) + _inner(e, cap))
-
-
-def _terms(e, cap) -> int:
-    """Terms of e multiplied out, a function counting as one."""
-    if e.is_Add:
-        return min(cap, sum(_terms(a, cap) for a in e.args))
-    if e.is_Mul:
-        n = 1
-        for a in e.args:
-            n = min(cap, n * _terms(a, cap))
-        return n
-    if e.is_Pow and e.exp.is_Integer:
-        k = _terms(e.base, cap)
-        n = abs(int(e.exp))
-        return cap if k >= cap else min(cap, math.comb(n + k - 1, k - 1)) if k > 1 else 1
-    return 1
-
-
-def _inner(e, cap) -> int:
-    """Sizes of the arguments of functions (and of non-integer powers) inside e."""
-    if e.is_Atom:
-        return 0
-    if e.is_Add or e.is_Mul or (e.is_Pow and e.exp.is_Integer):
-        return min(cap, sum(_inner(a, cap) for a in e.args))
-    return min(cap, sum(expanded_terms(a, cap) for a in e.args))
+    """nhstudy.derive.budget.expanded_terms, capped at the answer's limit."""
+    return _expanded_terms(e, cap)

@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import hashlib
 import re
-import reprlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError, Problem, Problems, did_you_mean, load_yaml
+from ..errors import InputError, Problem, Problems, brief, did_you_mean, load_yaml
 
 __all__ = ["Submission", "Answer", "load_submission", "short_repr", "flow", "TOP_KEYS", "ID_RE", "MAX_SUBMISSION_BYTES"]
 
@@ -27,14 +26,9 @@ TOP_KEYS = ("student", "name", "assignment", "answers")
 ID_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.@+\-]{0,63}$")
 MAX_SUBMISSION_BYTES = 200_000
 
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict = 3, 6, 6, 6
-_REPR.maxstring, _REPR.maxother, _REPR.maxlong = 120, 120, 60
-
-
 def short_repr(value) -> str:
     """repr() of untrusted YAML data, bounded: YAML aliases can make a small file a huge nested list."""
-    return _REPR.repr(value)
+    return brief(value)
 
 
 def flow(value, depth: int = 0) -> str:
