@@ -1,4 +1,6 @@
-"""The `nhstudy` command line."""
+"""The `nhstudy` command line. Every command runs inside one error boundary (nhstudy.boundary):
+exit 2 with located messages for input, 1 for a failed check, 3 with one line for a bug, never a
+traceback (``--debug`` shows one)."""
 from __future__ import annotations
 
 import json
@@ -7,9 +9,11 @@ import sys
 import click
 
 from . import __version__
+from .boundary import EXIT_FAILED, EXIT_INPUT, EXIT_OK, handle_sigterm, interrupted_status, report_internal
+from .derive.budget import StageTimeout, set_stage_seconds, stage_seconds
 from .errors import InputError
 
-EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
+__all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT"]
 
 
 def _fail_input(exc: InputError):
@@ -20,15 +24,53 @@ def _fail_input(exc: InputError):
     sys.exit(EXIT_INPUT)
 
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+class _Guarded(click.Group):
+    """A group whose commands end with an exit status and a message, never a traceback."""
+
+    def invoke(self, ctx):
+        handle_sigterm()
+        debug = bool(ctx.params.get("debug"))
+        try:
+            return super().invoke(ctx)
+        except (click.exceptions.Exit, click.ClickException, click.exceptions.Abort, SystemExit):
+            raise
+        except InputError as exc:
+            _fail_input(exc)
+        except StageTimeout as exc:
+            click.echo(f"error: {exc}; raise --time-limit (now {stage_seconds():g} s) or make the input smaller",
+                       err=True)
+            sys.exit(EXIT_INPUT)
+        except KeyboardInterrupt as exc:
+            click.echo("\nnhstudy: interrupted", err=True)
+            sys.exit(interrupted_status(exc))
+        except BaseException as exc:  # noqa: BLE001 - the last boundary: a bug, reported in one line
+            sys.exit(report_internal(exc, debug))
+
+
+def _set_time_limit(ctx, param, value):
+    if value is not None:
+        set_stage_seconds(value)
+    return value
+
+
+def time_limit_option(f):
+    return click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+                        callback=_set_time_limit, expose_value=False, is_eager=True,
+                        help=f"Seconds each stage may take (loading, deriving, each simulation, each claim ...; "
+                             f"default {stage_seconds():g}). Past it, the stage stops with a message.")(f)
+
+
+@click.group(cls=_Guarded, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="nhstudy")
-def main():
+@click.option("--debug", is_flag=True, help="Show the traceback of an internal error (exit 3).")
+def main(debug):
     """Derive, integrate and check constrained mechanical systems from YAML files."""
 
 
 @main.command()
 @click.argument("system")
 @click.option("--format", "fmt", type=click.Choice(["text", "latex", "json"]), default="text", show_default=True)
+@time_limit_option
 def derive(system, fmt):
     """Print the equations of motion of SYSTEM (a path or a bundled system's name)."""
     from .derive import derive as run_derive
@@ -84,6 +126,7 @@ def _text_report(rec) -> str:
 
 @main.command()
 @click.argument("files", nargs=-1, required=True)
+@time_limit_option
 def validate(files):
     """Check FILES (systems, studies, assignments, submissions) and report every problem in every file."""
     from .validate import validate_file
@@ -106,6 +149,7 @@ def validate(files):
 @click.option("--format", "fmt", default=None, help="Comma-separated formats: html,pdf,json (default: the study's).")
 @click.option("--baseline", default=None, help="An older results.json to compare against (a regression exits 1).")
 @click.option("--quiet", is_flag=True, help="No progress on stderr.")
+@time_limit_option
 def run(study, out_dir, fmt, baseline, quiet):
     """Run STUDY (a path or a bundled study's name) and write its report."""
     from .run import run_study
@@ -121,10 +165,10 @@ def run(study, out_dir, fmt, baseline, quiet):
                             command="nhstudy " + " ".join(sys.argv[1:]))
     except InputError as exc:
         _fail_input(exc)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         click.echo("\nnhstudy: interrupted; nothing was written (a previous report in the output directory is intact)",
                    err=True)
-        sys.exit(130)
+        sys.exit(interrupted_status(exc))
     sys.exit(outcome.exit_code)
 
 

@@ -11,9 +11,10 @@ from pathlib import Path
 import sympy as sp
 
 from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text, load_yaml
-from .derive.budget import size_problem
+from .derive.budget import input_stage, size_problem
 from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
 from .resources import find_bundled
+from .yaml_reader import number_hint
 
 __all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file",
            "generated_name"]
@@ -21,6 +22,9 @@ __all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 IDENT_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 RESERVED = {"t", "pi", "dot", *FUNCTIONS}
+
+LOAD_ADVICE = ("make the expressions smaller (a bounded size, no deep nesting), drop 'eliminate' where a "
+               "closed-form solution is hard, or raise --time-limit")
 
 TOP_KEYS = ("name", "title", "source", "parameters", "coordinates", "kinetic", "potential",
             "constraints", "forces", "symmetries", "invariants", "frames", "points", "bodies", "particles",
@@ -211,8 +215,9 @@ def load_system(path, parameters: dict | None = None) -> Model:
     Every problem in the file is collected first and raised together as one :class:`InputError`.
     """
     path = resolve_system(path)
-    doc = load_yaml(path)
-    model = _build(doc)
+    with input_stage(path, f"validating {path}", advice=LOAD_ADVICE):
+        doc = load_yaml(path)
+        model = _build(doc)
     if parameters:
         model = model.with_parameters(parameters)
     return model
@@ -285,8 +290,8 @@ def _build(doc) -> Model:
             value = spec.get("value", 0)
             desc, unit = spec.get("description"), spec.get("unit")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            P.add(where, f"found {brief(value)}; expected a number, or a mapping with value/description/unit",
-                  raw_params, pname)
+            P.add(where, f"found {brief(value)}; expected a number, or a mapping with value/description/unit"
+                  + number_hint(value), raw_params, pname)
             declared_bad.add(pname)
             continue
         if not math.isfinite(value):

@@ -2,6 +2,8 @@
 
 Each function writes its files under ``out_dir / "figures"`` and returns figure records
 ({"section", "key", "title", "svg", "png"}, paths relative to ``out_dir``), the form the report reads.
+Figures are drawn from what exists: values that are not finite (or too large to draw) are left out
+of a curve, so a simulation that blew up is drawn up to where it stopped.
 """
 from __future__ import annotations
 
@@ -63,9 +65,21 @@ def _save(fig, out_dir: Path, stem: str, section: str, key: str, title: str):
     return {"section": section, "key": key, "title": title, "svg": f"figures/{svg.name}", "png": f"figures/{png.name}"}
 
 
+DRAWABLE = 1e250        # larger values are left out: matplotlib's transforms overflow near 1e308
+
+
+def _drawable(values):
+    """A float array with what cannot be drawn (NaN, inf, |v| > DRAWABLE) replaced by NaN (a gap)."""
+    v = np.array(values, dtype=float, copy=True)
+    with np.errstate(invalid="ignore"):
+        v[~np.isfinite(v) | (np.abs(v) > DRAWABLE)] = np.nan
+    return v
+
+
 def _log_floor(values):
-    v = np.abs(np.asarray(values, dtype=float))
-    return np.maximum(v, 1e-17)
+    v = np.abs(_drawable(values))
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isnan(v), np.nan, np.maximum(v, 1e-17))
 
 
 def simulation_figures(out_dir, name, problem, result, energy_err, pos, vel, lam):
@@ -76,13 +90,14 @@ def simulation_figures(out_dir, name, problem, result, energy_err, pos, vel, lam
     n = problem.n
     figs = []
     fig, ax = _figure(plt)
+    t = _drawable(t)
     for i, c in enumerate(problem.coordinate_names):
-        ax.plot(t, result.X[:, i], label=c, lw=1.1)
+        ax.plot(t, _drawable(result.X[:, i]), label=c, lw=1.1)
     ax.set_xlabel("t")
     ax.set_ylabel("coordinates")
     ax.set_title(f"{name}: coordinates ({result.method})")
     ax.legend(fontsize=8, ncol=min(n, 6))
-    if result.status != "ok":
+    if result.status != "ok" and np.isfinite(t[-1]):
         ax.axvline(t[-1], color="red", ls="--", lw=1)
     figs.append(_save(fig, out_dir, f"{name}_coordinates", "simulations", name, "Coordinates against time"))
 
@@ -109,8 +124,8 @@ def simulation_figures(out_dir, name, problem, result, energy_err, pos, vel, lam
     if lam is not None and lam.size:
         fig, ax = _figure(plt)
         for j, c in enumerate(problem.constraint_names):
-            ax.plot(t[:len(lam)], lam[:, j], lw=1.0, label=f"lambda {c}")
-        _plain_offsets(ax, lam)
+            ax.plot(t[:len(lam)], _drawable(lam[:, j]), lw=1.0, label=f"lambda {c}")
+        _plain_offsets(ax, _drawable(lam))
         ax.set_xlabel("t")
         ax.set_ylabel("multiplier")
         ax.set_title(f"{name}: constraint forces (multipliers)")
@@ -122,7 +137,9 @@ def simulation_figures(out_dir, name, problem, result, energy_err, pos, vel, lam
 def solution_figure(out_dir, name, result, err):
     plt = _plt()
     fig, ax = _figure(plt, 3.2)
-    ax.semilogy(result.t, _log_floor(np.max(err, axis=1)), lw=1.0, label="max |x_sim - x_closed|")
+    with np.errstate(invalid="ignore"):
+        worst = np.max(np.abs(np.asarray(err, dtype=float)), axis=1) if np.size(err) else np.zeros(len(result.t))
+    ax.semilogy(_drawable(result.t), _log_floor(worst), lw=1.0, label="max |x_sim - x_closed|")
     ax.set_xlabel("t")
     ax.set_ylabel("error (0 drawn at 1e-17)")
     ax.set_title(f"{name}: simulation against the closed form")
@@ -136,7 +153,7 @@ def comparison_figure(out_dir, series: dict, title="Energy error of each simulat
     plt = _plt()
     fig, ax = _figure(plt, 3.6)
     for label, (t, e) in series.items():
-        ax.loglog(t[1:], _log_floor(e[1:]), lw=1.0, label=label)
+        ax.loglog(_drawable(t[1:]), _log_floor(e[1:]), lw=1.0, label=label)
     ax.set_xlabel("t")
     ax.set_ylabel("|E - E(0) - W| / max(1, |E(0)|)")
     ax.set_title(title)

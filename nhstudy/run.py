@@ -15,7 +15,6 @@ import os
 import platform
 import shutil
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -24,9 +23,12 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
+from .boundary import describe as _where
 from .context import StudyContext
+from .derive.budget import StageTimeout, stage_seconds, time_limit
 from .errors import InputError, Problem
 from .expr import to_text
+from .outdir import check_out_dir, release, staging_dir, swap_in
 
 __all__ = ["run_study", "RunOutcome", "default_out_dir", "swap_in"]
 
@@ -242,15 +244,27 @@ def _solutions(ctx, progress, staging):
     from .study import SimulationSpec
     study, problem = ctx.study, ctx.problem
     out = {}
-    acc = None
+    acc, late = None, None
     if study.solutions:
         from .derive import calculate_accelerations
         from .derive.closed_form import closed_form_gate
         if closed_form_gate(ctx.derivation.primary) is None:
-            acc = calculate_accelerations(ctx.derivation.primary)
+            try:
+                with time_limit(stage_seconds(), "the closed-form accelerations", stage=True):
+                    acc = calculate_accelerations(ctx.derivation.primary)
+            except StageTimeout as exc:
+                late = str(exc)
     for spec in study.solutions:
         progress.log(f"solution {spec.name}: substituting into the equations")
-        sym_rec = symbolic_residual(ctx.derivation.primary, spec, acc)
+        try:
+            if late:
+                raise StageTimeout(late)
+            with time_limit(stage_seconds(), f"the symbolic residual of {spec.name}", stage=True):
+                sym_rec = symbolic_residual(ctx.derivation.primary, spec, acc)
+        except StageTimeout as exc:
+            sym_rec = {"symbolic_residual": "undetermined", "entries": {}, "at_constants": None, "holds_for": None,
+                       "general_residual": None,
+                       "note": f"the equations of motion are checked against the simulation only: {exc}"}
         x0 = closed_form_state(problem, spec, [0.0])[0]
         init = dict(zip(problem.state_names, x0))
         _, issues = initial_problems(problem, init)
@@ -272,7 +286,8 @@ def _solutions(ctx, progress, staging):
             rec["message"] = res.message
         out[spec.name] = rec
         ctx.figures.extend(solution_figure(staging, spec.name, res, err))
-        progress.log(f"  {spec.name}: symbolic residual {rec['symbolic_residual']}, max error {max_err:.3g}")
+        progress.log(f"  {spec.name}: symbolic residual {rec['symbolic_residual']}, max error {max_err:.3g}"
+                     + (f" ({res.status}: {res.message})" if res.status != "ok" else ""))
     return out
 
 
@@ -286,7 +301,11 @@ def _agreement(ctx):
     for name in der.equations:
         if name not in ctx.problems:
             # the study's values explicitly: a formulation's own parameter_values could be stale
-            ctx.problems[name] = _compile(der.equations[name], ctx.model.parameter_values)
+            try:
+                ctx.problems[name] = _compile(der.equations[name], ctx.model.parameter_values)
+            except Exception as exc:  # noqa: BLE001 - an optional formulation that cannot be compiled is recorded
+                out[name]["status"] = f"failed: it could not be compiled: {_where(exc)}"
+                continue
         problems[name] = ctx.problems[name]
     if len(problems) < 2:
         if "lagrange_dalembert" in out:
@@ -304,31 +323,7 @@ def _agreement(ctx):
     return out, (max(dis.values()) if states else None)
 
 
-# -- the atomic output directory ----------------------------------------------------------------
-def _staging_dir(out_dir: Path) -> Path:
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.staging-", dir=out_dir.parent))
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(staging, 0o777 & ~mask)          # mkdtemp makes it private; a report is an ordinary folder
-    return staging
-
-
-def swap_in(staging: Path, out_dir: Path):
-    """Replace out_dir by staging with renames: the old report stays whole until the new one is."""
-    old = None
-    if out_dir.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.old-", dir=out_dir.parent))
-        os.rmdir(old)
-        os.rename(out_dir, old)
-    try:
-        os.rename(staging, out_dir)
-    except OSError:
-        if old is not None:
-            os.rename(old, out_dir)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+# -- the atomic output directory: nhstudy.outdir ------------------------------------------------
 
 
 # -- the pipeline -------------------------------------------------------------------------------
@@ -382,16 +377,17 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
             raise InputError([Problem(str(baseline), "", f"cannot be read as JSON: {exc}")]) from None
     timings = {"load": time.perf_counter() - t0}
     formats = tuple(formats) if formats else study.formats
-    out_dir = Path(out_dir) if out_dir is not None else default_out_dir(study)
+    out_dir = check_out_dir(out_dir if out_dir is not None else default_out_dir(study))
     progress.log(f"study {study.title} ({study.path}) -> {out_dir}")
     ctx, t_prep = _prepare(study, progress)
     timings.update(t_prep)
-    staging = _staging_dir(out_dir)
+    staging = staging_dir(out_dir)
     try:
         outcome = _run(ctx, study, staging, progress, timings, formats, base, started, command, baseline)
         swap_in(staging, out_dir)
     except BaseException:
         shutil.rmtree(staging, ignore_errors=True)
+        release(staging)
         raise
     outcome.out_dir = out_dir
     from .summary import summary_lines
@@ -426,8 +422,9 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         t0 = time.perf_counter()
         progress.log("verifying the declared symmetries and invariants")
         try:
-            symmetries = symmetries_record(study)
-        except Exception as exc:  # noqa: BLE001 - keep the work done so far; the run exits 1
+            with time_limit(stage_seconds(), "verifying the symmetries and invariants", stage=True):
+                symmetries = symmetries_record(study)
+        except (Exception, StageTimeout) as exc:  # noqa: BLE001 - keep the work done so far; the run exits 1
             section_errors["symmetries"] = _where(exc)
             progress.log(f"symmetries FAILED: {section_errors['symmetries']}")
         else:
@@ -448,7 +445,7 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         ctx.log = progress.transient if section == "claims" else progress.log
         try:
             records[section] = mod.run(ctx)
-        except Exception as exc:  # noqa: BLE001 - keep the work done so far; the run exits 1
+        except (Exception, StageTimeout) as exc:  # noqa: BLE001 - keep the work done so far; the run exits 1
             message = _where(exc)
             progress.log(f"{section} FAILED: {message}")
             records[section] = {} if section == "equilibria" else []
@@ -556,16 +553,6 @@ def _drop_stability_strips(ctx, staging):
         else:
             keep.append(f)
     ctx.figures[:] = keep
-
-
-def _where(exc) -> str:
-    """An exception as one line, with the innermost nhstudy frame it came from."""
-    import traceback
-    frames = traceback.extract_tb(exc.__traceback__)
-    own = [f for f in frames if f"{os.sep}nhstudy{os.sep}" in f.filename]
-    where = (own or frames)[-1] if frames else None
-    at = f" (in {Path(where.filename).name}:{where.lineno})" if where else ""
-    return f"{type(exc).__name__}: {exc}{at}"
 
 
 def _check(name, measured, limit, applicable=True, note=None):

@@ -18,10 +18,12 @@ from pathlib import Path
 
 import sympy as sp
 
-from .errors import InputError, Problems, did_you_mean, load_yaml
-from .expr import ExprError, parse, sym
+from .errors import InputError, Problem, Problems, brief, did_you_mean, load_yaml
+from .derive.budget import input_stage
+from .expr import ExprError, not_real_at, parse, sym
 from .model import Model, load_system, resolve_file, resolve_system
 from .resources import find_bundled
+from .yaml_reader import number_hint
 
 __all__ = ["Study", "SimulationSpec", "SolutionSpec", "load_study", "resolve_study", "validate_study",
            "SCIPY_METHODS", "OWN_METHODS", "CHECK_KEYS", "STABILIZERS", "REPORT_FORMATS",
@@ -39,6 +41,10 @@ SIM_KEYS = ("name", "initial", "t_end", "method", "rtol", "atol", "samples", "st
 SOL_KEYS = ("name", "description", "constants", "expr", "t_end", "method", "rtol", "atol", "samples")
 NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
 DEFAULT_SOLUTION_ERROR = 1.0e-6
+# limits of one simulation (README, "Limits"): output points, and steps implied by step or max_step;
+# steps and wall time are also enforced while integrating (nhstudy.simulate.driver)
+MAX_SAMPLES = 100_000
+MAX_STEPS = 50_000_000
 
 
 @dataclass(frozen=True)
@@ -129,7 +135,7 @@ def _number(P, container, key, where, *, positive=False, integer=False, default=
     if not ok:
         kind = "a positive integer" if integer and positive else "an integer" if integer else \
             "a positive number" if positive else "a finite number"
-        P.add(where, f"found {v!r}; expected {kind}", container, key)
+        P.add(where, f"found {brief(v)}; expected {kind}{number_hint(v)}", container, key)
         return default
     return int(v) if integer else float(v)
 
@@ -158,6 +164,17 @@ def _value(P, container, key, where, values: dict):
         P.add(where, f"{v!r} is not finite", container, key)
         return None
     return out
+
+
+def _real_at(P, model, values, where, container, key):
+    """Every part of the system that depends on parameters only must stay real and finite at the
+    study's values (sqrt(m - 2) with m = 1; 1/w with w = 0)."""
+    for what, e in model.expressions():
+        why = not_real_at(e, values)
+        if why:
+            P.add(where, f"with these values, {why}, in the system's {what}; expected values where the system "
+                         f"is real", container, key)
+            return
 
 
 def _name(P, item, where, seen, kind, i):
@@ -196,6 +213,10 @@ def _integration(P, item, where, spec):
                       default=defaults["samples"])
     if samples is not None and samples < 2:
         P.add(f"{where}.samples", f"found {samples}; expected at least 2 output points", item, "samples")
+    if samples is not None and samples > MAX_SAMPLES:
+        P.add(f"{where}.samples", f"found {samples}; expected at most {MAX_SAMPLES} output points (each is a row "
+                                  f"of the CSV and a point of every figure)", item, "samples")
+        samples = None
     return method, t_end, rtol, atol, samples
 
 
@@ -210,9 +231,10 @@ def _simulation(P, item, where, model, values, seen, i):
     if step is not None and method not in OWN_METHODS:
         P.add(f"{where}.step", f"'step' is for nhstudy's fixed-step methods ({', '.join(OWN_METHODS)}); "
                                f"method '{method}' chooses its own steps (use max_step to bound them)", item, "step")
-    if step is not None and t_end is not None and t_end / step > 5.0e7:
-        P.add(f"{where}.step", f"{t_end / step:.3g} steps of {step} to t_end = {t_end}: expected at most 5e7",
-              item, "step")
+    for key, h in (("step", step), ("max_step", max_step)):
+        if h is not None and t_end is not None and t_end / h > MAX_STEPS:
+            P.add(f"{where}.{key}", f"{t_end / h:.3g} steps of {h} to t_end = {t_end}: expected at most "
+                                    f"{MAX_STEPS:.0e}", item, key)
     stabilize = item.get("stabilize", "none")
     if stabilize not in STABILIZERS:
         P.add(f"{where}.stabilize", f"found {stabilize!r}{did_you_mean(str(stabilize), STABILIZERS)}; expected one "
@@ -252,6 +274,8 @@ def _simulation(P, item, where, model, values, seen, i):
             P.add(f"{where}.parameters.{k}", f"found {v!r}; expected a finite number", raw_p, k)
         else:
             sim_params[k] = float(v)
+    if sim_params:
+        _real_at(P, model, {**values, **sim_params}, f"{where}.parameters", item, "parameters")
     initial = _initial(P, item, f"{where}.initial", model, {**values, **sim_params})
     return SimulationSpec(name=name, initial=initial, t_end=t_end or 1.0, method=method, rtol=rtol, atol=atol,
                           samples=samples or 1000, stabilize=stabilize, project=project, step=step,
@@ -377,6 +401,12 @@ def _list_section(P, data, key):
 def load_study(path) -> Study:
     """Read, validate and return the study in ``path`` (a file or a bundled study's name)."""
     path = resolve_study(path)
+    from .model import LOAD_ADVICE
+    with input_stage(path, f"validating {path}", advice=LOAD_ADVICE):
+        return _load_study(path)
+
+
+def _load_study(path) -> Study:
     doc = load_yaml(path)
     P = Problems(doc)
     data = doc.data
@@ -399,17 +429,20 @@ def load_study(path) -> Study:
     elif isinstance(sys_ref, str):
         try:
             sys_path = resolve_system(sys_ref, relative_to=path.parent)
-            model = load_system(sys_path)
-        except InputError as exc:
-            for p in exc.problems:
-                if p.file == sys_ref:   # not found
-                    stem = Path(sys_ref).stem
-                    hint = (f"; did you mean `system: {stem}` (the bundled system)?"
-                            if stem != sys_ref and find_bundled("systems", stem) is not None else "")
-                    P.add("system", f"'{sys_ref}': no such file next to {path.name}, and no bundled system of "
-                                    f"that name (see `nhstudy list`){hint}", data, "system")
-                else:                   # problems inside the system file keep their own file name
-                    P.items.append(p)
+        except InputError:
+            stem = Path(sys_ref).stem
+            hint = (f"; did you mean `system: {stem}` (the bundled system)?"
+                    if stem != sys_ref and find_bundled("systems", stem) is not None else "")
+            P.add("system", f"'{sys_ref}': no such file next to {path.name}, and no bundled system of "
+                            f"that name (see `nhstudy list`){hint}", data, "system")
+        else:
+            if sys_path.resolve() == Path(path).resolve():
+                P.add("system", f"'{sys_ref}' is this study file itself; expected a system file", data, "system")
+            else:
+                try:
+                    model = load_system(sys_path)
+                except InputError as exc:   # problems inside the system file keep their own file name
+                    P.items.extend(exc.problems)
     overrides = data.get("parameters") or {}
     if not isinstance(overrides, dict):
         P.add("parameters", f"found {type(overrides).__name__}; expected a mapping name: number", data, "parameters")
@@ -427,6 +460,10 @@ def load_study(path) -> Study:
             else:
                 good[k] = float(v)
         model = model.with_parameters(good)
+        _real_at(P, model, model.parameter_values, "parameters", data, "parameters")
+    if model is None and sys_ref is None and "system" in data:
+        P.add("system", "found nothing (null); expected a path relative to this file or a bundled system's name",
+              data, "system")
     if model is None:
         # without a system most sections cannot be checked; their keys can, so a typo is found now
         for section, keys in (("simulations", SIM_KEYS), ("solutions", SOL_KEYS)):
@@ -435,6 +472,7 @@ def load_study(path) -> Study:
                 if isinstance(item, dict):
                     P.check_keys(item, f"{section}[{i}]", keys)
         P.raise_if_any()
+        raise InputError([Problem(str(path), "system", "the system could not be loaded")])   # pragma: no cover
     values = model.parameter_values
 
     # -- formulations
@@ -448,7 +486,10 @@ def load_study(path) -> Study:
         else:
             formulations = []
             for i, f in enumerate(raw_f):
-                if f not in FORMULATIONS:
+                if not isinstance(f, str):
+                    P.add(f"formulations[{i}]", f"found {brief(f)}; expected the name of a formulation, one of "
+                                                f"{', '.join(FORMULATIONS)}", raw_f, i)
+                elif f not in FORMULATIONS:
                     hint = " (the bracket formulation is not in this build)" if f == "bracket" else ""
                     P.add(f"formulations[{i}]", f"unknown formulation {f!r}{did_you_mean(str(f), FORMULATIONS)}"
                                                 f"{hint}; expected one of {', '.join(FORMULATIONS)}", raw_f, i)

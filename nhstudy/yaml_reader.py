@@ -24,7 +24,7 @@ from pathlib import Path
 
 import yaml
 
-__all__ = ["ReadError", "read_yaml", "MAX_FILE_BYTES", "MAX_NESTING", "MAX_ALIAS_NODES", "MAX_INT_DIGITS",
+__all__ = ["ReadError", "read_yaml", "number_hint", "MAX_FILE_BYTES", "MAX_NESTING", "MAX_ALIAS_NODES", "MAX_INT_DIGITS",
            "MAX_NUMBER_CHARS"]
 
 MAX_FILE_BYTES = 2_000_000
@@ -217,3 +217,15 @@ def read_yaml(path):
                   f"would keep only the last: remove one", line) for key, first, line in loader._duplicates[:50]]
         raise ReadError(*items[0], more=items[1:])
     return data, loader._lines
+
+
+def number_hint(value) -> str:
+    """For a message about a value that should be a number: YAML 1.1 reads 1.0e12 (no sign in the
+    exponent) as text, so say so when the text is a number."""
+    if isinstance(value, str) and len(value) < 40:
+        try:
+            float(value)
+        except ValueError:
+            return ""
+        return f" (YAML reads {value} as text: write the exponent with a sign, such as 1.0e+12)"
+    return ""

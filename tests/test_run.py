@@ -141,8 +141,9 @@ def test_atomic_output_directory(tmp_path, monkeypatch):
         raise RuntimeError("disk full while drawing")
 
     monkeypatch.setattr(nhstudy.plots, "simulation_figures", broken)
-    with pytest.raises(RuntimeError):
-        run(study, "--out", out, "--quiet")
+    failed = run(study, "--out", out, "--quiet")            # a bug: exit 3, one line, no traceback
+    assert failed.exit_code == 3 and "internal error: RuntimeError: disk full while drawing" in failed.output
+    assert "Traceback" not in failed.output
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before                                   # the old report, byte for byte
     assert sorted(p.name for p in out.parent.iterdir()) == ["tiny"]   # no staging left behind

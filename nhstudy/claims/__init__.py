@@ -34,7 +34,8 @@ import time
 from pathlib import Path
 
 
-from ..errors import Document, InputError, Problems, did_you_mean
+from ..derive.budget import StageTimeout, stage_seconds, time_limit
+from ..errors import Document, InputError, Problems, brief, did_you_mean
 from ..expr import ExprError, parse, sym
 from . import (bracket, hamilton_jacobi, identity, integral, matrix, rate, solution, spectrum, stability, trajectory,
                value)
@@ -113,7 +114,8 @@ def parse_claims(raw, P, container, key, model=None, definitions=None):
             ck.add("name", f"found {name!r}; expected a non-empty string")
         elif name in seen:
             ck.add("name", f"claim name {name!r} is used twice; names must be unique")
-        seen.add(name)
+        if isinstance(name, str):
+            seen.add(name)
         kinds = [k for k in KINDS if k in item]
         if len(kinds) != 1:
             unknown = [str(k) for k in item if k not in COMMON_KEYS and k not in KINDS
@@ -135,7 +137,7 @@ def parse_claims(raw, P, container, key, model=None, definitions=None):
         spec = kind.parse(ck)
         if spec is not None:
             out.append((item, kind, spec, assume))
-    names_seen = {it.get("name") for it in raw if isinstance(it, dict)}
+    names_seen = {it.get("name") for it in raw if isinstance(it, dict) and isinstance(it.get("name"), str)}
     for i, item in enumerate(raw):
         if isinstance(item, dict) and isinstance(item.get("trace"), list):
             for t in item["trace"]:
@@ -184,7 +186,11 @@ def check_claims(parsed, env, log=lambda m: None) -> list:
     for item, kind, spec, assume in parsed:
         t0 = time.perf_counter()
         try:
-            rec = kind.check(spec, env, assume)
+            with time_limit(stage_seconds(), f"checking the claim {brief(item.get('name'))}", stage=True):
+                rec = kind.check(spec, env, assume)
+        except StageTimeout as exc:
+            rec = {"verdict": "undetermined", "measured": None,
+                   "detail": f"the check could not be completed: {exc} (the time limit of one claim, --time-limit)"}
         except Exception as exc:   # a claim that cannot be checked is undetermined, never a crash
             rec = {"verdict": "undetermined", "measured": None,
                    "detail": f"the check could not be completed: {type(exc).__name__}: {exc}"}

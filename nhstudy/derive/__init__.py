@@ -75,7 +75,7 @@ DEFAULT_MAX_DOF = {"bracket": 6}
 # (deterministic: the same file always gets the same formulations).
 DEFAULT_MAX_COUPLED = 3            # coordinates coupled by M
 DEFAULT_MAX_OPS = {"hamiltonian": 1500, "bracket": 1200}   # operations in M and A
-TIME_BUDGET = 120.0                # seconds per optional formulation (a backstop; see budget.py)
+TIME_BUDGET = None                 # seconds per optional formulation; None: the stage limit (--time-limit)
 
 
 def _default_skips(model, names) -> dict:
@@ -112,15 +112,19 @@ def _too_large(name, eq) -> str | None:
     else:
         return None
     return (f"skipped: too large for the default set: {why}; the Lagrange-d'Alembert form covers this system, "
-            f"and naming {name} in the study's formulations derives it anyway (under a {TIME_BUDGET:g} s budget)")
+            f"and naming {name} in the study's formulations derives it anyway (under the time limit)")
 
 
 def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) -> Derivation:
     """Run the requested formulations (default: all that apply) on the model.
 
-    Lagrange-d'Alembert is always derived first; the others run under ``time_budget`` seconds each,
-    and in the default set only while the equations are small enough for their closed forms."""
-    from .budget import BudgetExceeded, time_limit
+    Lagrange-d'Alembert is always derived first, within the stage limit (``--time-limit``; past it,
+    or too deep for sympy, an InputError located at the system file says what grew and what to do);
+    the others run under ``time_budget`` seconds each (default: the stage limit), and in the default
+    set only while the equations are small enough for their closed forms. An optional formulation
+    that fails or runs out of time is recorded in ``status``, never raised."""
+    from ..boundary import describe
+    from .budget import BudgetExceeded, input_stage, stage_seconds, time_limit
     names = list(formulations) if formulations else list(FORMULATIONS)
     unknown = [n for n in names if n not in FORMULATIONS]
     if unknown:
@@ -130,24 +134,32 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     names.remove("lagrange_dalembert")
     skipped = {} if formulations else _default_skips(model, names)
     names = [n for n in names if n not in skipped]
-    eqs = {"lagrange_dalembert": calculate_lagrange_dalembert(model)}
+    with input_stage(model.path, f"deriving the Lagrange-d'Alembert equations of {model.name}"):
+        eqs = {"lagrange_dalembert": calculate_lagrange_dalembert(model)}
+        constraints = classify_constraints(model)
     status = {"lagrange_dalembert": "ok", **skipped}
+    budget = min(time_budget or stage_seconds(), stage_seconds())
     for name in names:
         why = None if formulations else _too_large(name, eqs["lagrange_dalembert"])
         if why:
             status[name] = why
             continue
         try:
-            with time_limit(time_budget, f"the {name} formulation"):
+            with time_limit(budget, f"the {name} formulation"):
                 eqs[name] = FORMULATIONS[name](model)
             status[name] = "ok"
         except (NotApplicable, ManipulatorNotApplicable) as exc:
             status[name] = f"not_applicable: {exc}"
         except BudgetExceeded as exc:
             status[name] = f"skipped: too large: {exc}; the Lagrange-d'Alembert form covers this system"
+        except RecursionError:
+            status[name] = ("skipped: too large: an expression is nested too deeply for the symbolic engine; the "
+                            "Lagrange-d'Alembert form covers this system")
+        except Exception as exc:  # noqa: BLE001 - an optional form that fails is a recorded status
+            status[name] = f"failed: {describe(exc)}; the Lagrange-d'Alembert form covers this system"
     status = {k: status[k] for k in ["lagrange_dalembert", *[n for n in FORMULATIONS if n in status and
                                                              n != "lagrange_dalembert"]]}
-    return Derivation(model=model, equations=eqs, status=status, constraints=classify_constraints(model))
+    return Derivation(model=model, equations=eqs, status=status, constraints=constraints)
 
 
 # the non-holonomic bracket formulation (seed 002 §2.5); imported last: it uses NotApplicable

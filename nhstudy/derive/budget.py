@@ -34,9 +34,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from ..errors import InputError, Problem
+
 __all__ = ["BudgetExceeded", "StageTimeout", "time_limit", "ops", "DEFAULT_SECONDS", "STAGE_SECONDS",
            "stage_seconds", "set_stage_seconds", "working_on", "current_work", "expanded_terms",
-           "MAX_EXPANDED_TERMS", "size_problem", "REFIRE_SECONDS"]
+           "MAX_EXPANDED_TERMS", "size_problem", "REFIRE_SECONDS", "input_stage", "ADVICE"]
 
 DEFAULT_SECONDS = 30.0
 STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
@@ -82,10 +84,11 @@ _work: list = []
 def working_on(label: str):
     """Name the computation inside the block for a time limit's message."""
     _work.append(label)
+    depth = len(_work)
     try:
         yield
     finally:
-        _work.pop()
+        del _work[depth - 1:]
 
 
 def current_work() -> str | None:
@@ -113,7 +116,8 @@ def _arm():
         return
     now = time.monotonic()
     left = min(d.at for d in _active) - now
-    signal.setitimer(signal.ITIMER_REAL, left if left > 1e-3 else REFIRE_SECONDS)
+    # a deadline still ahead: exactly then; one already past (raised, and swallowed?): again shortly
+    signal.setitimer(signal.ITIMER_REAL, max(left, 1e-4) if left > 0 else REFIRE_SECONDS)
 
 
 def _on_alarm(signum, frame):
@@ -151,10 +155,12 @@ def time_limit(seconds: float | None, what: str, *, stage: bool = False):
             _active.append(_Deadline(now + left, "", left, False, foreign=_saved["handler"], interval=interval))
     entry = _Deadline(now + float(seconds), what, float(seconds), stage)
     _active.append(entry)
+    depth = len(_work)
     _arm()
     try:
         yield
     finally:
+        del _work[depth:]          # labels left by a step that was interrupted
         _active.remove(entry)
         if any(d.foreign is None for d in _active):
             _arm()
@@ -164,7 +170,28 @@ def time_limit(seconds: float | None, what: str, *, stage: bool = False):
             signal.setitimer(signal.ITIMER_REAL, 0)
             signal.signal(signal.SIGALRM, _saved.pop("handler", signal.SIG_DFL))
             for d in foreign:
-                signal.setitimer(signal.ITIMER_REAL, max(d.at - time.monotonic(), 1e-3), d.interval)
+                signal.setitimer(signal.ITIMER_REAL, max(d.at - time.monotonic(), 1e-4), d.interval)
+
+
+ADVICE = ("eliminate differently (or keep a holonomic constraint with its multiplier instead of eliminating it), "
+          "name fewer formulations in the study, write the energies in a smaller form, or raise --time-limit")
+
+
+@contextmanager
+def input_stage(path, what: str, advice: str = ADVICE):
+    """A stage whose input is the file ``path`` (loading it, deriving its equations): past the time
+    limit, or too deep for the symbolic engine, it is a located input error (exit 2) that says what
+    grew and what to do."""
+    try:
+        with time_limit(stage_seconds(), what, stage=True):
+            yield
+    except StageTimeout as exc:
+        raise InputError([Problem(str(path), "", f"{exc}; {advice}")]) from None
+    except RecursionError:
+        work = current_work()
+        raise InputError([Problem(str(path), "", f"{what} went deeper than the symbolic engine can follow"
+                                               + (f" (while {work})" if work else "")
+                                               + f": an expression is nested too deeply; {advice}")]) from None
 
 
 # -- sizes -----------------------------------------------------------------------------------------

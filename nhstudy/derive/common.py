@@ -6,6 +6,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..expr import TIME, sym, vel
+from .budget import working_on
 
 __all__ = ["Reduced", "reduce_model", "tidy", "time_derivative", "elimination_subs", "parameter_subs", "Calculus"]
 
@@ -219,6 +220,18 @@ def reduce_model(model) -> Reduced:
     return red
 
 
+def _work_on(label):
+    """Name the current step for a time limit's message (replaces the previous one of this function)."""
+    from .budget import _work
+    if _work and _work[-1].startswith(_STEP):
+        _work.pop()
+    if label:
+        _work.append(_STEP + label)
+
+
+_STEP = "deriving "
+
+
 def _reduce_model(model) -> Reduced:
     """Eliminate the holonomic constraints that say ``eliminate`` and express everything else in the
     remaining coordinates: energies, forces (by the chain rule), the other constraints."""
@@ -239,10 +252,12 @@ def _reduce_model(model) -> Reduced:
             e = calc.back(calc.expand(calc.to(e)))
         return tidy(e)
 
-    T = expanded(model.kinetic)
-    T_written = expanded(model.hand_kinetic) if model.elements else None
-    elements = tuple(el.substituted(subs) for el in model.elements)
-    V = tidy(sub(model.potential))
+    with working_on("substituting the eliminated coordinates into the kinetic energy and multiplying it out"):
+        T = expanded(model.kinetic)
+        T_written = expanded(model.hand_kinetic) if model.elements else None
+        elements = tuple(el.substituted(subs) for el in model.elements)
+    with working_on("substituting the eliminated coordinates into the potential energy"):
+        V = tidy(sub(model.potential))
 
     # generalized forces: Q_j = sum_i Q_i d(q_i)/d(q_j) over all declared coordinates
     Q = []
@@ -257,6 +272,7 @@ def _reduce_model(model) -> Reduced:
 
     names, kinds, rows, affine = [], [], [], []
     for c in model.nonholonomic:
+        _work_on(f"the rows of the nonholonomic constraint {c.name}")
         e = sub(c.expr)
         if _nodes_exceed(e, 300):      # a generated rolling row: differentiated in symengine
             rowcalc = Calculus(e.free_symbols | set(u))
@@ -273,12 +289,14 @@ def _reduce_model(model) -> Reduced:
     for h in model.holonomic:
         if h.eliminate:
             continue
+        _work_on(f"the rows of the holonomic constraint {h.name}")
         phi = tidy(sub(h.expr))
         holonomic[h.name] = phi
         names.append(h.name)
         kinds.append("holonomic")
         rows.append([tidy(sp.diff(phi, qi)) for qi in q])
         affine.append(tidy(sp.diff(phi, t)))
+    _work_on(None)
     n = len(q)
     A = sp.Matrix(rows) if rows else sp.zeros(0, n)
     b = sp.Matrix(affine) if affine else sp.zeros(0, 1)

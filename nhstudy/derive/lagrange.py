@@ -4,6 +4,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..expr import TIME
+from .budget import working_on
 from .common import Calculus, reduce_model, tidy
 from .equations import Equations
 from .kane import inertia_terms
@@ -34,16 +35,19 @@ def calculate_lagrange_dalembert(model) -> Equations:
     L = red.L_written
     calc = Calculus(L.free_symbols | set(q) | set(u) | {t})
     Ls = calc.to(L)
-    p = [calc.diff(Ls, ui) for ui in u]
-    M = sp.Matrix([[tidy(calc.back(calc.diff(pi, uj))) for uj in u] for pi in p])
+    with working_on("differentiating the Lagrangian for the mass matrix"):
+        p = [calc.diff(Ls, ui) for ui in u]
+        M = sp.Matrix([[tidy(calc.back(calc.diff(pi, uj))) for uj in u] for pi in p])
     f = []
     for i, qi in enumerate(q):
-        fi = calc.diff(Ls, qi) - sum((calc.diff(p[i], qj) * calc.to(uj) for qj, uj in zip(q, u)), calc.to(0)) \
-            - calc.diff(p[i], t)
-        f.append(tidy(calc.back(calc.expand(fi)) + red.Q[i]))
+        with working_on(f"forming and multiplying out the forcing term of {qi.name} (d/dt dL/du - dL/dq)"):
+            fi = calc.diff(Ls, qi) - sum((calc.diff(p[i], qj) * calc.to(uj) for qj, uj in zip(q, u)),
+                                         calc.to(0)) - calc.diff(p[i], t)
+            f.append(tidy(calc.back(calc.expand(fi)) + red.Q[i]))
     f = sp.Matrix(f)
     if red.elements:
-        Mb, fb = inertia_terms(red.elements, q, u)
-        M = (M + Mb).applyfunc(tidy)
-        f = (f + fb).applyfunc(tidy)
+        with working_on("the inertia terms of the bodies"):
+            Mb, fb = inertia_terms(red.elements, q, u)
+            M = (M + Mb).applyfunc(tidy)
+            f = (f + fb).applyfunc(tidy)
     return equations_from_reduced(red, "lagrange_dalembert", M, f)

@@ -59,11 +59,18 @@ def _specs(ctx):
 
 
 def run(ctx) -> dict:
-    """All entries of the study; records also go to ``ctx.equilibria`` and figures to ``ctx.figures``."""
+    """All entries of the study; records also go to ``ctx.equilibria`` and figures to ``ctx.figures``.
+    Each entry has the stage time limit (``--time-limit``); one that exceeds it is recorded with the
+    reason and the others still run."""
+    from ..derive.budget import StageTimeout, stage_seconds, time_limit
     out = {}
     for spec in _specs(ctx):
         ctx.log(f"equilibria: {spec.name}")
-        rec = solve_entry(ctx.model, ctx.derivation.primary, spec, ctx.model.parameter_values)
+        try:
+            with time_limit(stage_seconds(), f"the equilibria '{spec.name}'", stage=True):
+                rec = solve_entry(ctx.model, ctx.derivation.primary, spec, ctx.model.parameter_values)
+        except StageTimeout as exc:
+            rec = _error_record(spec, f"{exc}; fewer family values, a better guess or a larger --time-limit")
         if ctx.out_dir is not None and spec.family is not None:
             from .plots import plot_family
             ctx.figures.extend(plot_family(rec, spec.name, ctx.out_dir))

@@ -269,7 +269,11 @@ def _family(P, fam, where, item, coords, params, relative):
             ok = False
     values = fam.get("values")
     grid = ()
-    if values is not None:
+    if values is None:
+        ok = False             # reported by check_keys (required) or as null here
+        if "values" in fam:
+            P.add(f"{where}.values", "found nothing (null); expected a mapping {from, to, num}", fam, "values")
+    else:
         if not isinstance(values, dict):
             P.add(f"{where}.values", f"found {values!r}; expected a mapping {{from, to, num}}", fam, "values")
             ok = False
@@ -292,6 +296,10 @@ def _family(P, fam, where, item, coords, params, relative):
                     ok = False
                 else:
                     grid = tuple(float(f"{float(a) + (float(b) - float(a)) * j / (num - 1):.12g}") for j in range(num))
+                    if not all(math.isfinite(g) for g in grid):
+                        P.add(f"{where}.values", f"the range from {a} to {b} is too wide to divide into {num} "
+                                                 f"points; expected finite values", fam, "values")
+                        ok, grid = False, ()
             else:
                 ok = False
     start = fam.get("start")

@@ -65,6 +65,31 @@ def to_symengine(expr):
     return se.sympify(expr)
 
 
+def _resolve_derivatives(e):
+    """symengine leaves the derivatives of Abs and sign unevaluated (Derivative(abs(f), x)), which no
+    backend compiles: d|f|/dx = sign(f) df/dx, and d sign(f)/dx = 0 (everywhere but where f = 0,
+    a set the integrators never rest on)."""
+    for _ in range(8):
+        found = e.atoms(se.Derivative) if hasattr(e, "atoms") else ()
+        if not found:
+            return e
+        subs = {}
+        for d in found:
+            f, variables = d.args[0], d.args[1:]
+            kind = type(f).__name__
+            if kind == "Abs":
+                out = se.sign(f.args[0]) * f.args[0].diff(variables[0])
+            elif kind in ("sign", "Sign"):
+                out = se.Integer(0)
+            else:
+                raise ValueError(f"the equations contain the derivative {d}, which cannot be compiled")
+            for v in variables[1:]:
+                out = out.diff(v)
+            subs[d] = out
+        e = e.xreplace(subs)
+    raise ValueError(f"the equations contain derivatives that cannot be resolved for compiling: {e}")
+
+
 class Compiled:
     """``f(args) -> 1-D float array`` of the expressions, flattened in order.
 
@@ -83,7 +108,7 @@ class Compiled:
             # silently confuse them with a user's coordinate called x1
             sargs = [se.Symbol(f"_nhs_arg{i}") for i in range(len(args))]
             rename = {se.sympify(a): s for a, s in zip(args, sargs)}
-            sexprs = [se.sympify(e).xreplace(rename) for e in exprs]
+            sexprs = [_resolve_derivatives(se.sympify(e)).xreplace(rename) for e in exprs]
             self._f = se.Lambdify(sargs, sexprs, backend=self.backend, cse=True, real=True)
         elif self.backend == "numpy":
             pargs = [sp.Dummy(f"a{i}") for i in range(len(args))]

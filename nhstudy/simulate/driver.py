@@ -1,8 +1,12 @@
 """Run one simulation: step a registered solver, sample it, stabilize it, and record what happened.
 
-A failing integration (step-size collapse, NaN, a singular matrix, leaving the domain of the
-equations) is not an exception: the result has status ``failed``, the time it stopped, why, and
-the trajectory so far.
+A failing integration (step-size collapse, NaN, overflow, a singular matrix, leaving the domain of
+the equations, an error while the solver is set up, the step or wall-time limit) is not an
+exception: the result has status ``failed``, the time it stopped, why, and the trajectory so far.
+
+Limits: at most ``max_steps`` steps (default nhstudy.study.MAX_STEPS) and ``wall_seconds`` of wall
+time (default the stage limit, ``--time-limit``); the number of samples is bounded when the study is
+validated.
 """
 from __future__ import annotations
 
@@ -11,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..boundary import describe
 from ..errors import NHStudyError
 from .base import solver_class
 from .system import SimSystem
@@ -45,30 +50,43 @@ def _sample_times(t0, t1, samples):
     return np.linspace(t0, t1, samples)
 
 
-def integrate(problem, spec, x0, *, progress=None, t0=0.0) -> SimResult:
+def _failed_at_start(spec, x0, t0, started, message):
+    x0 = np.asarray(x0, dtype=float)
+    return SimResult(spec.name, spec.method, "failed", f"{message} (while setting up the solver at t = {t0:g})",
+                     np.array([t0]), x0.reshape(1, -1), np.zeros(1), t_stopped=t0, stabilize=spec.stabilize,
+                     wall_s=time.perf_counter() - started)
+
+
+def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_seconds=None) -> SimResult:
     """Integrate ``problem`` from state ``x0`` as the simulation ``spec`` says.
 
     ``spec`` has name, method, t_end, rtol, atol, samples, stabilize, step, max_step, baumgarte.
     ``progress(fraction)`` is called now and then.
     """
+    from ..derive.budget import stage_seconds
+    from ..study import MAX_STEPS
     started = time.perf_counter()
-    system = SimSystem(problem, stabilize=spec.stabilize, baumgarte=spec.baumgarte)
+    max_steps = MAX_STEPS if max_steps is None else max_steps
+    wall_seconds = stage_seconds() if wall_seconds is None else wall_seconds
     t1 = float(spec.t_end)
-    y0 = np.append(np.asarray(x0, dtype=float), 0.0)
     ts, ys = [], []
     status, message = "ok", None
-    cls = solver_class(spec.method)
     extra = {}
-
-    def make(ta, ya):
-        return cls(system, ta, ya, t1, rtol=spec.rtol, atol=spec.atol, max_step=spec.max_step,
-                   step=spec.step)
-
     try:
-        solver = make(t0, y0)
-    except ValueError as exc:
-        return SimResult(spec.name, spec.method, "failed", str(exc), np.array([t0]), np.array([x0]),
-                         np.zeros(1), t_stopped=t0, stabilize=spec.stabilize, wall_s=time.perf_counter() - started)
+        cls = solver_class(spec.method)
+        system = SimSystem(problem, stabilize=spec.stabilize, baumgarte=spec.baumgarte)
+        y0 = np.append(np.asarray(x0, dtype=float), 0.0)
+        if not np.all(np.isfinite(y0)):
+            return _failed_at_start(spec, x0, t0, started, "the initial state is not finite")
+
+        def make(ta, ya):
+            return cls(system, ta, ya, t1, rtol=spec.rtol, atol=spec.atol, max_step=spec.max_step,
+                       step=spec.step)
+
+        with np.errstate(all="ignore"):      # overflow and NaN are found in the state, and recorded
+            solver = make(t0, y0)
+    except Exception as exc:  # noqa: BLE001 - a solver that cannot start is a failed simulation
+        return _failed_at_start(spec, x0, t0, started, _reason(exc))
     ts.append(t0)
     ys.append(y0)
     grid = _sample_times(t0, t1, spec.samples)
@@ -80,7 +98,16 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0) -> SimResult:
     last_report = 0.0
     try:
         while solver.status == "running":
-            solver.step()
+            if _steps(solver) >= max_steps:
+                status, message = "failed", (f"stopped at t = {solver.t:.6g} after {_steps(solver)} steps, the "
+                                             f"limit of one simulation; a larger step (or t_end) may be meant")
+                break
+            if time.perf_counter() - started > wall_seconds:
+                status, message = "failed", (f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall "
+                                             f"time, the limit of one simulation (--time-limit)")
+                break
+            with np.errstate(all="ignore"):
+                solver.step()
             if solver.status == "failed":
                 status, message = "failed", solver.message
                 break
@@ -110,8 +137,8 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0) -> SimResult:
                 progress((solver.t - t0) / (t1 - t0))
     except NHStudyError as exc:                   # SingularSystemError and friends
         status, message = "failed", str(exc)
-    except (FloatingPointError, ZeroDivisionError, OverflowError, np.linalg.LinAlgError) as exc:
-        status, message = "failed", f"{type(exc).__name__}: {exc} in the step from t = {solver.t:.6g}"
+    except Exception as exc:  # noqa: BLE001 - whatever stops a step is a recorded failure, with the reason
+        status, message = "failed", f"{_reason(exc)} in the step from t = {solver.t:.6g}"
     if status == "failed" and (not ts or ts[-1] < solver.t) and np.all(np.isfinite(solver.y)):
         ts.append(float(solver.t))               # the state where it stopped: the trajectory so far
         ys.append(solver.y.copy())
@@ -131,6 +158,14 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0) -> SimResult:
     if progress is not None:
         progress(1.0)
     return res
+
+
+def _reason(exc) -> str:
+    if isinstance(exc, NHStudyError):
+        return str(exc)
+    if isinstance(exc, (FloatingPointError, ZeroDivisionError, OverflowError, np.linalg.LinAlgError, ValueError)):
+        return f"{type(exc).__name__}: {exc}"
+    return describe(exc)
 
 
 def _steps(solver):

@@ -9,6 +9,7 @@ import numpy as np
 from scipy.linalg import qr
 
 from ..errors import InputError, Problem
+from ..numeric import SingularSystemError
 from .system import holonomic_rows, project_state
 
 __all__ = ["initial_state", "initial_problems"]
@@ -23,9 +24,68 @@ def _project_positions(problem, t, x):
 
 
 def initial_problems(problem, initial: dict, *, project=False, t0=0.0, file="", where="initial", line=None):
-    """(state, [Problem]): the full initial state (q, u) and the problems found (empty if none)."""
-    x, found = _initial(problem, initial, project, t0, file, where)
+    """(state, [Problem]): the full initial state (q, u) and the problems found (empty if none).
+
+    The equations must be solvable there: a mass matrix (or saddle-point matrix) that is singular at
+    the initial state is a problem of the input, found before anything runs."""
+    try:
+        x, found = _initial(problem, initial, project, t0, file, where)
+    except SingularSystemError as exc:
+        x, found = np.zeros(2 * problem.n), [Problem(file, where, f"{exc}; {_singular_reason(problem, t0, exc)}")]
+    if not found:
+        found = _solvable(problem, t0, x, file, where)
     return x, [Problem(p.file, p.path, p.message, line) for p in found]
+
+
+def _solvable(problem, t0, x, file, where):
+    if not np.all(np.isfinite(x)):
+        return [Problem(file, where, "the initial state is not finite; expected finite positions and velocities")]
+    try:
+        with np.errstate(all="ignore"):
+            rhs = problem.rhs(t0, x)
+    except SingularSystemError as exc:
+        return [Problem(file, where, f"the equations cannot be solved at the initial state: "
+                                     f"{_singular_reason(problem, t0, exc)}")]
+    if not np.all(np.isfinite(rhs)):
+        bad = [n for n, v in zip(problem.state_names, rhs) if not np.isfinite(v)]
+        return [Problem(file, where, f"the equations are not finite at the initial state (the rates of "
+                                     f"{', '.join(bad)}): a division by zero or an overflow there; expected a "
+                                     f"state inside the domain of the equations")]
+    return []
+
+
+def _singular_reason(problem, t0, exc) -> str:
+    """Why [[M, A^T], [A, 0]] is singular at a state: M singular on the constraint distribution (a
+    velocity without inertia), or constraint rows that are dependent (redundant constraints)."""
+    x = np.array([exc.state.get(n, 0.0) for n in problem.state_names]) if getattr(exc, "state", None) else None
+    try:
+        M = problem.mass_matrix(t0, x)
+        A = problem.constraint_matrix(t0, x) if problem.m else np.zeros((0, problem.n))
+    except Exception:  # noqa: BLE001 - a diagnosis only
+        return str(exc)
+    if not (np.all(np.isfinite(M)) and np.all(np.isfinite(A))):
+        return "the mass matrix or the constraint rows are not finite there"
+    if problem.m:
+        s = np.linalg.svd(A, compute_uv=False)
+        rank = int(np.sum(s > 1e-10 * max(1.0, s.max())))
+        if rank < problem.m:
+            return (f"the constraint rows are dependent there (rank {rank} of {problem.m}: "
+                    f"{', '.join(problem.constraint_names)}); remove a redundant constraint")
+        _, _, vt = np.linalg.svd(A)
+        null = vt[rank:].T
+    else:
+        null = np.eye(problem.n)
+    if null.size:
+        Mr = null.T @ M @ null
+        w = np.linalg.eigvalsh((Mr + Mr.T) / 2)
+        scale = max(1.0, float(np.max(np.abs(M))))
+        if w.min() <= 1e-12 * scale:
+            direction = null @ np.linalg.eigh((Mr + Mr.T) / 2)[1][:, 0]
+            k = int(np.argmax(np.abs(direction)))
+            return (f"the mass matrix is singular on the motions the constraints allow (no inertia along "
+                    f"{problem.velocity_names[k]}: a zero mass or inertia, or a velocity missing from the "
+                    f"kinetic energy)")
+    return str(exc)
 
 
 def _initial(problem, initial, project, t0, file, where):
