@@ -20,7 +20,7 @@ import traceback
 from pathlib import Path
 
 __all__ = ["EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERNAL", "Terminated", "describe",
-           "handle_sigterm", "internal_error_line", "interrupted_status"]
+           "handle_sigterm", "restore_sigterm", "internal_error_line", "interrupted_status"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 BUG_HINT = ("this is a bug in nhstudy, not in your files: please report it with the command and the input files "
@@ -36,12 +36,21 @@ def _on_sigterm(signum, frame):
     raise Terminated()
 
 
-def handle_sigterm() -> None:
-    """SIGTERM is handled like SIGINT from here on (main thread only)."""
+def handle_sigterm():
+    """SIGTERM is handled like SIGINT until ``restore_sigterm(previous)`` (main thread only);
+    returns the previous handler."""
     try:
-        signal.signal(signal.SIGTERM, _on_sigterm)
-    except (ValueError, OSError):     # not the main thread, or no SIGTERM: nothing to do
-        pass
+        return signal.signal(signal.SIGTERM, _on_sigterm)
+    except (ValueError, OSError, AttributeError):     # not the main thread, or no SIGTERM
+        return None
+
+
+def restore_sigterm(previous) -> None:
+    if previous is not None:
+        try:
+            signal.signal(signal.SIGTERM, previous)
+        except (ValueError, OSError):
+            pass
 
 
 def interrupted_status(exc) -> int:

@@ -9,7 +9,8 @@ import sys
 import click
 
 from . import __version__
-from .boundary import EXIT_FAILED, EXIT_INPUT, EXIT_OK, handle_sigterm, interrupted_status, report_internal
+from .boundary import (EXIT_FAILED, EXIT_INPUT, EXIT_OK, handle_sigterm, interrupted_status, report_internal,
+                       restore_sigterm)
 from .derive.budget import StageTimeout, set_stage_seconds, stage_seconds
 from .errors import InputError
 
@@ -28,8 +29,9 @@ class _Guarded(click.Group):
     """A group whose commands end with an exit status and a message, never a traceback."""
 
     def invoke(self, ctx):
-        handle_sigterm()
+        previous = handle_sigterm()      # SIGTERM unwinds like Ctrl-C while a command runs
         debug = bool(ctx.params.get("debug"))
+        limit = stage_seconds()          # --time-limit holds for this command only
         try:
             return super().invoke(ctx)
         except (click.exceptions.Exit, click.ClickException, click.exceptions.Abort, SystemExit):
@@ -45,6 +47,9 @@ class _Guarded(click.Group):
             sys.exit(interrupted_status(exc))
         except BaseException as exc:  # noqa: BLE001 - the last boundary: a bug, reported in one line
             sys.exit(report_internal(exc, debug))
+        finally:
+            set_stage_seconds(limit)
+            restore_sigterm(previous)
 
 
 def _set_time_limit(ctx, param, value):

@@ -12,7 +12,9 @@ The printer :func:`to_text` writes expressions back into the same language.
 from __future__ import annotations
 
 import ast
+import cmath
 import keyword
+import math
 import unicodedata
 from functools import lru_cache
 
@@ -25,7 +27,7 @@ __all__ = [
 ]
 
 MAX_LENGTH = 20_000
-MAX_DEPTH = 200
+MAX_DEPTH = 100    # nesting levels (a long sum or product counts as one): sympy recurses per level
 MAX_POWER = 64          # integer exponents above this (in magnitude) are refused
 MAX_INTEGER = 10**15    # integer literals above this are refused
 MAX_RESULT_BITS = 4096  # a power of numbers may not produce a larger number
@@ -133,10 +135,76 @@ def _check_result(e):
                                 f"negative)")
         elif isinstance(sub, sp.log) and _never_positive(sub.args[0]):
             raise ExprError(f"{to_text(sub)} is not real for any real values of its names")
-        elif isinstance(sub, sp.Function) and sub.is_number:
-            value = sub.evalf(15)
-            if value.has(sp.I) or not value.is_real:
-                raise ExprError(f"{to_text(sub)} is not a real number")
+        if sub.is_number and not sub.is_Atom or sub.is_Integer or sub.is_Rational:
+            why = _unreal_number(sub)
+            if why:
+                raise ExprError(f"{_short(sub)} {why}")
+
+
+def _short(e) -> str:
+    text = to_text(e)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+_CMATH = {sp.sin: cmath.sin, sp.cos: cmath.cos, sp.tan: cmath.tan, sp.asin: cmath.asin, sp.acos: cmath.acos,
+          sp.atan: cmath.atan, sp.sinh: cmath.sinh, sp.cosh: cmath.cosh, sp.tanh: cmath.tanh, sp.exp: cmath.exp,
+          sp.log: cmath.log}
+
+
+def approx(e) -> complex:
+    """The value of an expression without free symbols, in double precision, or OverflowError
+    (beyond the floats) / ValueError (undefined). Never sympy's evalf: a tower such as
+    exp(exp(exp(exp(10)))) would make it work with numbers of millions of digits."""
+    if e.is_Integer or e.is_Rational:
+        v = complex(e.p / e.q)
+    elif e.is_Float:
+        v = complex(float(e))
+    elif e is sp.pi:
+        v = complex(math.pi)
+    elif e is sp.E:
+        v = complex(math.e)
+    elif e is sp.I:
+        v = 1j
+    elif e.is_Add:
+        v = sum((approx(a) for a in e.args), 0j)
+    elif e.is_Mul:
+        v = 1 + 0j
+        for a in e.args:
+            v *= approx(a)
+    elif e.is_Pow:
+        b, x = approx(e.base), approx(e.exp)
+        if b == 0 and x.real < 0:
+            raise ValueError("division by zero")
+        v = (b.real ** x.real + 0j) if b.imag == 0 and x.imag == 0 and (b.real >= 0 or x.real == int(x.real)) \
+            else b ** x
+    elif type(e) in _CMATH:
+        v = _CMATH[type(e)](approx(e.args[0]))
+    elif isinstance(e, sp.atan2):
+        y, x = approx(e.args[0]), approx(e.args[1])
+        v = complex(math.atan2(y.real, x.real)) if y.imag == 0 and x.imag == 0 else complex("nan")
+    elif isinstance(e, sp.Abs):
+        v = complex(abs(approx(e.args[0])))
+    elif isinstance(e, sp.sign):
+        a = approx(e.args[0])
+        v = complex((a.real > 0) - (a.real < 0)) if a.imag == 0 else complex("nan")
+    else:
+        raise ValueError(f"{type(e).__name__} cannot be evaluated")
+    if not (math.isfinite(v.real) and math.isfinite(v.imag)):
+        raise OverflowError("beyond the range of floating point numbers")
+    return v
+
+
+def _unreal_number(e) -> str | None:
+    """Why a number (an expression without names) is not a real number of double precision, or None."""
+    try:
+        v = approx(e)
+    except OverflowError:
+        return "is too large a number (beyond about 1.8e308)"
+    except (ValueError, ZeroDivisionError, TypeError):
+        return "is not a defined real number"
+    if abs(v.imag) > 1e-12 * max(1.0, abs(v.real)):
+        return "is not a real number"
+    return None
 
 
 def _small(e, limit=60):
@@ -164,15 +232,10 @@ def not_real_at(expr, values: dict) -> str | None:
         names = sub.free_symbols
         if not names or any(s.name not in values for s in names):
             continue
-        at = sub.xreplace({s: sp.Float(values[s.name]) for s in names})
-        try:
-            v = complex(at.evalf(15))
-        except (TypeError, ValueError, OverflowError):
-            v = complex("nan")
-        if v.imag != 0 or v.real != v.real or abs(v.real) == float("inf"):
+        why = _unreal_number(sub.xreplace({s: sp.Float(values[s.name]) for s in names}))
+        if why:
             shown = ", ".join(f"{s.name} = {values[s.name]:g}" for s in sorted(names, key=lambda s: s.name))
-            what = "not real" if v.imag != 0 and v.real == v.real else "not finite"
-            return f"{to_text(sub)} is {what} at the parameter values ({shown})"
+            return f"{_short(sub)} {why} at the parameter values ({shown})"
     return None
 
 

@@ -11,9 +11,9 @@ from pathlib import Path
 import sympy as sp
 
 from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text, load_yaml
-from .derive.budget import input_stage, size_problem
+from .derive.budget import MAX_SUBSTITUTED_NODES, input_stage, size_problem, substituted_sizes
 from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
-from .resources import find_bundled
+from .resources import find_bundled, is_file
 from .yaml_reader import number_hint
 
 __all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file",
@@ -194,7 +194,7 @@ def resolve_file(kind: str, ref, relative_to: Path | None = None) -> Path:
     if relative_to is not None and not path.is_absolute():
         candidates.insert(0, Path(relative_to) / path)
     for c in candidates:
-        if c.is_file():
+        if is_file(c):
             return c
     bundled = find_bundled(kind, str(ref))
     if bundled is not None:
@@ -441,6 +441,8 @@ def _build(doc) -> Model:
             seen_names.add(cname)
             nonholo.append(Nonholonomic(cname, e))
 
+    _check_eliminations(P, cons, holo)
+
     # -- forces
     forces = {}
     raw_forces = data.get("forces", {}) or {}
@@ -530,6 +532,25 @@ def _build(doc) -> Model:
                  holonomic=tuple(holo), nonholonomic=tuple(nonholo), forces=forces, symmetries=tuple(syms),
                  invariants=invariants, elements=elements, hand_kinetic=hand_kinetic, bodies=described,
                  body_spec=body_spec if generated is not None else None)
+
+
+def _check_eliminations(P, cons, holo):
+    """Eliminated coordinates are substituted into each other's solutions: refuse a circle of them,
+    and a chain whose written-out solution would be too large (each one using the last twice
+    doubles it)."""
+    solutions = {h.eliminate: h.solution for h in holo if h.eliminate}
+    sizes = substituted_sizes(solutions)
+    items = cons.get("holonomic") if isinstance(cons, dict) else None
+    for h in holo:
+        if not h.eliminate or sizes.get(h.eliminate, 0) <= MAX_SUBSTITUTED_NODES:
+            continue
+        idx = next((k for k, x in enumerate(items or []) if isinstance(x, dict) and x.get("name") == h.name), None)
+        item = items[idx] if idx is not None else None
+        P.add(f"constraints.holonomic[{idx}].eliminate" if idx is not None else f"contacts ({h.name})",
+              f"'{h.eliminate}' solved from this constraint and written out in the remaining coordinates "
+              f"would have more than {MAX_SUBSTITUTED_NODES} nodes, or the eliminated coordinates depend on each "
+              f"other in a circle; keep some of these constraints (drop eliminate) so multipliers enforce them",
+              item, "eliminate")
 
 
 def _check_kinetic(P, data, T, coords, values):

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["resource_dir", "find_bundled", "list_bundled"]
+__all__ = ["resource_dir", "find_bundled", "list_bundled", "is_file"]
 
 _HERE = Path(__file__).resolve().parent
 
@@ -30,12 +30,23 @@ def list_bundled(kind: str) -> list[Path]:
         return []
 
 
+def is_file(path) -> bool:
+    """Path.is_file() that is False (not an error) for a path the system cannot even look up: a name
+    too long, a NUL byte, a loop of links."""
+    try:
+        return Path(path).is_file()
+    except (OSError, ValueError):
+        return False
+
+
 def find_bundled(kind: str, name: str) -> Path | None:
+    if not isinstance(name, str):
+        return None
     stem = name[:-5] if name.endswith(".yaml") else name
-    if "/" in stem or "\\" in stem:
+    if "/" in stem or "\\" in stem or not stem or len(stem) > 200:
         return None
     try:
         p = resource_dir(kind) / f"{stem}.yaml"
     except FileNotFoundError:
         return None
-    return p if p.is_file() else None
+    return p if is_file(p) else None

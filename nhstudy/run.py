@@ -192,9 +192,10 @@ def _simulate_all(ctx, progress, staging: Path):
         x0 = ctx.simulations[spec.name]["x0"]
         progress.log(f"simulating {spec.name} ({spec.method}, t_end = {spec.t_end:g})")
         res = integrate(problem, spec, x0, progress=progress.bar(spec.name))
-        drift, E, err = energy_drift(problem, res)
-        cd, pos, vel = constraint_drift(problem, res)
-        lam = _multipliers(problem, res)
+        with np.errstate(all="ignore"):       # a motion that blew up: its figures are not finite, and say so
+            drift, E, err = energy_drift(problem, res)
+            cd, pos, vel = constraint_drift(problem, res)
+            lam = _multipliers(problem, res)
         rel_csv = f"simulations/{spec.name}.csv"
         _write_csv(staging / rel_csv, problem, res, E, err, pos, vel, lam)
         t_fig = time.perf_counter()

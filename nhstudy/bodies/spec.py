@@ -578,7 +578,7 @@ def _contacts(r, data, frames, points, bodies, coords):
         allowed = ("name", "kind", "body", "point", "shape", "surface", "direction", "eliminate")
         r.P.check_keys(item, where, allowed, required=("kind", "body"))
         kind = item.get("kind")
-        if kind not in CONTACT_KINDS:
+        if not isinstance(kind, str) or kind not in CONTACT_KINDS:
             r.add(f"{where}.kind", f"found {kind!r}; expected one of {', '.join(CONTACT_KINDS)}"
                   + did_you_mean(str(kind), CONTACT_KINDS), item, "kind")
             continue
@@ -589,7 +589,8 @@ def _contacts(r, data, frames, points, bodies, coords):
         name = item.get("name", f"{body_name}_{kind}")
         if not isinstance(name, str) or not NAME_RE.match(name) or name in names:
             r.add(f"{where}.name", f"found {name!r}; expected a new name of letters, digits and _ for the contact"
-                  + (" (this one is used twice: name the contacts)" if name in names else ""), item, "name")
+                  + (" (this one is used twice: name the contacts)" if isinstance(name, str) and name in names
+                     else ""), item, "name")
             continue
         names.add(name)
         surface = None

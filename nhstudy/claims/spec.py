@@ -13,6 +13,7 @@ import re
 
 import sympy as sp
 
+from ..derive.budget import MAX_SUBSTITUTED_NODES, substituted_sizes
 from ..errors import did_you_mean
 from ..expr import ExprError, is_velocity, parse, sym, velocity_of
 
@@ -77,7 +78,7 @@ def parse_definitions(raw, P, container, model) -> dict:
                              f"{{rho8: sqrt(g**2 + h**2)}}", container, "definitions")
         return {}
     taken = {*model.coordinates, *(p.name for p in model.parameters), "t", "pi", "dot"}
-    out = {}
+    out, broken = {}, set()
     for name, text in raw.items():
         where = f"definitions.{name}"
         if not isinstance(name, str) or not IDENT_RE.match(name):
@@ -95,7 +96,8 @@ def parse_definitions(raw, P, container, model) -> dict:
             out[name] = parse(text)
         except ExprError as exc:
             P.add(where, f"{exc} (found {text!r})", raw, name)
-    allowed = {*taken, *model.invariants, *out} - {"pi", "dot"}
+            broken.add(name)
+    allowed = {*taken, *broken, *model.invariants, *out} - {"pi", "dot"}
     if getattr(model, "quantities", None) is not None:
         allowed |= model.quantities.names()
     for name, e in list(out.items()):
@@ -105,6 +107,18 @@ def parse_definitions(raw, P, container, model) -> dict:
                                          f"their velocities, parameters, t, invariants and other definitions"
                   + did_you_mean(bad[0], sorted(allowed)), raw, name)
             out.pop(name)
+            broken.add(name)
+    # size: written out with every definition it uses substituted (a chain of squares doubles each step)
+    sizes = substituted_sizes({**model.invariants, **out})
+    big = {n for n in out if sizes.get(n, 0) > MAX_SUBSTITUTED_NODES and not _circular(n, out)}
+    for name in sorted(big, key=lambda n: sizes.get(n, 0)):
+        if not any(s.name in big for s in out[name].free_symbols):     # where it grows past the limit
+            P.add(f"definitions.{name}", f"written out with the definitions it uses, this expression would have more "
+                                         f"than {MAX_SUBSTITUTED_NODES} nodes (each definition used several times "
+                                         f"multiplies the size); define fewer levels or use them fewer times", raw, name)
+    for name in big:
+        out.pop(name)
+        broken.add(name)
     # cycles: a definition that (through others) refers to itself
     for name in list(out):
         seen, stack = set(), [name]
@@ -119,7 +133,22 @@ def parse_definitions(raw, P, container, model) -> dict:
                 if s.name in out and s.name not in seen:
                     seen.add(s.name)
                     stack.append(s.name)
+    # a definition reported above is still a name (not reported again as undeclared where it is used)
+    for name in broken:
+        out.setdefault(name, sym(name))
     return out
+
+
+def _circular(name, defs) -> bool:
+    seen, stack = set(), [name]
+    while stack:
+        for s in defs.get(stack.pop(), sp.Integer(0)).free_symbols:
+            if s.name == name:
+                return True
+            if s.name in defs and s.name not in seen:
+                seen.add(s.name)
+                stack.append(s.name)
+    return False
 
 
 def _unknown(e, allowed, coordinates):

@@ -38,7 +38,7 @@ from ..errors import InputError, Problem
 
 __all__ = ["BudgetExceeded", "StageTimeout", "time_limit", "ops", "DEFAULT_SECONDS", "STAGE_SECONDS",
            "stage_seconds", "set_stage_seconds", "working_on", "current_work", "expanded_terms",
-           "MAX_EXPANDED_TERMS", "size_problem", "REFIRE_SECONDS", "input_stage", "ADVICE"]
+           "MAX_EXPANDED_TERMS", "size_problem", "substituted_sizes", "MAX_SUBSTITUTED_NODES", "REFIRE_SECONDS", "input_stage", "ADVICE"]
 
 DEFAULT_SECONDS = 30.0
 STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
@@ -207,36 +207,87 @@ def ops(*items, limit: int | None = None) -> int:
     return total
 
 
-def expanded_terms(e, cap: int = MAX_EXPANDED_TERMS + 1) -> int:
+def expanded_terms(e, cap: int = MAX_EXPANDED_TERMS + 1, _memo=None) -> int:
     """An upper estimate of the size of ``sp.expand(e)``: its number of terms, plus those of the
     multiplied-out arguments of the functions in it (which expand on their own). Cheap: it never
-    expands anything, so ``(a + b + c + d + e)**64`` costs nothing to measure."""
-    return min(cap, _terms(e, cap) + _inner(e, cap))
+    expands anything, so ``(a + b + c + d + e)**64`` costs nothing to measure, and shared
+    subexpressions are measured once."""
+    memo = {} if _memo is None else _memo
+    return min(cap, _terms(e, cap, memo) + _inner(e, cap, memo))
 
 
-def _terms(e, cap) -> int:
+def _terms(e, cap, memo) -> int:
     """Terms of e multiplied out, a function counting as one."""
+    key = ("t", e)
+    if key in memo:
+        return memo[key]
     if e.is_Add:
-        return min(cap, sum(_terms(a, cap) for a in e.args))
-    if e.is_Mul:
+        n = min(cap, sum(_terms(a, cap, memo) for a in e.args))
+    elif e.is_Mul:
         n = 1
         for a in e.args:
-            n = min(cap, n * _terms(a, cap))
-        return n
-    if e.is_Pow and e.exp.is_Integer:
-        k = _terms(e.base, cap)
-        n = abs(int(e.exp))
-        return cap if k >= cap else min(cap, math.comb(n + k - 1, k - 1)) if k > 1 else 1
-    return 1
+            n = min(cap, n * _terms(a, cap, memo))
+    elif e.is_Pow and e.exp.is_Integer:
+        k = _terms(e.base, cap, memo)
+        p = abs(int(e.exp))
+        n = cap if k >= cap else min(cap, math.comb(p + k - 1, k - 1)) if k > 1 else 1
+    else:
+        n = 1
+    memo[key] = n
+    return n
 
 
-def _inner(e, cap) -> int:
+def _inner(e, cap, memo) -> int:
     """Sizes of the arguments of functions (and of non-integer powers) inside e."""
     if e.is_Atom:
         return 0
+    key = ("i", e)
+    if key in memo:
+        return memo[key]
     if e.is_Add or e.is_Mul or (e.is_Pow and e.exp.is_Integer):
-        return min(cap, sum(_inner(a, cap) for a in e.args))
-    return min(cap, sum(expanded_terms(a, cap) for a in e.args))
+        n = min(cap, sum(_inner(a, cap, memo) for a in e.args))
+    else:
+        n = min(cap, sum(expanded_terms(a, cap, memo) for a in e.args))
+    memo[key] = n
+    return n
+
+
+MAX_SUBSTITUTED_NODES = 20_000
+
+
+def substituted_sizes(exprs: dict, cap: int = MAX_SUBSTITUTED_NODES + 1) -> dict:
+    """{name: tree size of exprs[name] once every other entry (by name) is substituted into it, as
+    often as it occurs} computed without substituting: a chain of definitions, each the square of
+    the last, doubles at every step and would take sympy's (tree-walking) substitution forever.
+    A name that reaches itself gets ``cap``."""
+    own, uses = {}, {}
+    for name, e in exprs.items():
+        count, occ = 0, {}
+        for node in sp.preorder_traversal(e):
+            count += 1
+            if node.is_Symbol and node.name in exprs:
+                occ[node.name] = occ.get(node.name, 0) + 1
+        own[name], uses[name] = count - sum(occ.values()), occ
+    sizes, open_ = {}, set()
+    for root in exprs:                       # depth first, without recursion (chains can be long)
+        stack = [(root, False)]
+        while stack:
+            name, ready = stack.pop()
+            if name in sizes:
+                continue
+            if ready:
+                open_.discard(name)
+                total = own[name]
+                for other, k in uses[name].items():
+                    total = min(cap, total + k * sizes.get(other, cap))     # missing: on a cycle
+                sizes[name] = total
+                continue
+            if name in open_:
+                continue
+            open_.add(name)
+            stack.append((name, True))
+            stack.extend((m, False) for m in uses[name] if m not in sizes and m not in open_)
+    return sizes
 
 
 def size_problem(e, limit: int = MAX_EXPANDED_TERMS) -> str | None:

@@ -1,0 +1,4 @@
+name: osc
+title: !!int abc
+coordinates: [x]
+kinetic: dot(x)**2

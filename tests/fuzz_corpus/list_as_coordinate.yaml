@@ -1,0 +1,4 @@
+name: osc
+parameters: {m: 1}
+coordinates: [[x], y]
+kinetic: m/2*dot(y)**2

@@ -1,0 +1,3 @@
+title: t
+system: knife_edge
+formulations: [[hamiltonian], lagrange_dalembert]

@@ -1,0 +1,4 @@
+name: osc
+title: "before\0after"
+coordinates: [x]
+kinetic: dot(x)**2

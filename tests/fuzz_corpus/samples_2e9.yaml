@@ -1,0 +1,10 @@
+title: samples_2e9.yaml
+system: systems/tiny.yaml
+formulations: [lagrange_dalembert]
+
+simulations:
+  - name: s
+    initial: {x: 1, y: 0, dot(x): 0, dot(y): 1}
+    t_end: 5
+    samples: 2000000000
+report: {formats: [json]}

@@ -1,0 +1,10 @@
+title: t_end_1e300.yaml
+system: systems/tiny.yaml
+formulations: [lagrange_dalembert]
+
+simulations:
+  - name: s
+    initial: {x: 1, y: 0, dot(x): 0, dot(y): 1}
+    t_end: 1.0e+300
+    samples: 50
+report: {formats: [json]}
