@@ -44,7 +44,19 @@ CANCEL_LIMIT = 150
 EXPANSION_GROWTH = 3
 
 
+EXPANSION_CEILING = 100_000       # estimated terms past which nothing is multiplied out (symengine's
+                                  # expand is C++: no time limit can stop it)
+
+
+def _affordable(expr, factor: int = 1) -> bool:
+    """Whether multiplying out ``expr`` (``factor`` times over) stays under EXPANSION_CEILING terms."""
+    from .budget import expanded_terms
+    return expanded_terms(expr, EXPANSION_CEILING + 1) * factor <= EXPANSION_CEILING
+
+
 def _expansion_small(expr, ops) -> bool:
+    if not _affordable(expr):
+        return False
     try:
         import symengine as se
     except ImportError:  # pragma: no cover
@@ -247,7 +259,7 @@ def _reduce_model(model) -> Reduced:
 
     def expanded(e):
         e = sub(e)
-        if not _nodes_exceed(e, 600) and sp.count_ops(e) < 300:
+        if not _nodes_exceed(e, 600) and sp.count_ops(e) < 300 and _affordable(e):
             calc = Calculus(e.free_symbols)
             e = calc.back(calc.expand(calc.to(e)))
         return tidy(e)

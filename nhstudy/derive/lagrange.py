@@ -5,7 +5,7 @@ import sympy as sp
 
 from ..expr import TIME
 from .budget import working_on
-from .common import Calculus, reduce_model, tidy
+from .common import Calculus, _affordable, reduce_model, tidy
 from .equations import Equations
 from .kane import inertia_terms
 
@@ -39,11 +39,12 @@ def calculate_lagrange_dalembert(model) -> Equations:
         p = [calc.diff(Ls, ui) for ui in u]
         M = sp.Matrix([[tidy(calc.back(calc.diff(pi, uj))) for uj in u] for pi in p])
     f = []
+    expand = calc.expand if _affordable(L, len(q) + 1) else (lambda e: e)
     for i, qi in enumerate(q):
         with working_on(f"forming and multiplying out the forcing term of {qi.name} (d/dt dL/du - dL/dq)"):
             fi = calc.diff(Ls, qi) - sum((calc.diff(p[i], qj) * calc.to(uj) for qj, uj in zip(q, u)),
                                          calc.to(0)) - calc.diff(p[i], t)
-            f.append(tidy(calc.back(calc.expand(fi)) + red.Q[i]))
+            f.append(tidy(calc.back(expand(fi)) + red.Q[i]))
     f = sp.Matrix(f)
     if red.elements:
         with working_on("the inertia terms of the bodies"):

@@ -110,7 +110,8 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
         elif name in seen:
             P.add(f"{where}.name", f"equilibrium name '{name}' is used twice", item, "name")
             bad = True
-        seen.add(name)
+        if isinstance(name, str):
+            seen.add(name)
 
         syms = item.get("symmetries", []) or []
         if not isinstance(syms, list) or not all(isinstance(s, str) for s in syms):
