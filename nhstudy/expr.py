@@ -23,7 +23,7 @@ from sympy.printing.str import StrPrinter
 
 __all__ = [
     "ExprError", "parse", "to_text", "sym", "vel", "acc", "TIME", "FUNCTIONS",
-    "MAX_LENGTH", "is_velocity", "velocity_of", "not_real_at",
+    "MAX_LENGTH", "is_velocity", "velocity_of", "not_real_at", "coefficient_digits", "MAX_COEFFICIENT_DIGITS",
 ]
 
 MAX_LENGTH = 20_000
@@ -141,7 +141,38 @@ def _check_result(e):
                 raise ExprError(f"{_short(sub)} {why}")
 
 
+MAX_COEFFICIENT_DIGITS = 300       # numbers of a multiplied-out expression stay within the floats
+
+
+def coefficient_digits(e, _memo=None) -> float:
+    """An upper estimate of log10 of the largest number in ``sp.expand(e)`` (without expanding):
+    (x + 1e308)**23 would hold 1e7084, which no float and no printed text can carry."""
+    memo = {} if _memo is None else _memo
+    if e in memo:
+        return memo[e]
+    if e.is_Number:
+        v = abs(e)
+        d = 0.0 if v == 0 else max(0.0, math.log10(float(v.p)) - math.log10(float(v.q))) \
+            if e.is_Rational and not e.is_Integer and max(abs(e.p), e.q) < 10 ** 300 else \
+            max(0.0, math.log10(abs(int(e)))) if e.is_Integer and e != 0 else 0.0
+    elif e.is_Add:
+        d = max((coefficient_digits(a, memo) for a in e.args), default=0.0) + math.log10(max(1, len(e.args)))
+    elif e.is_Mul:
+        d = sum(coefficient_digits(a, memo) for a in e.args)
+    elif e.is_Pow and e.exp.is_Integer and e.exp > 0:
+        d = coefficient_digits(e.base, memo) * int(e.exp)
+    else:
+        d = 0.0                      # a function's arguments are multiplied out on their own
+        for a in e.args:
+            coefficient_digits(a, memo)
+    memo[e] = d
+    return d
+
+
 def _short(e) -> str:
+    if e.is_Rational and max(abs(int(e.p)), int(e.q)).bit_length() > 300:
+        digits = int(max(abs(int(e.p)), int(e.q)).bit_length() * 0.30103) + 1
+        return f"a number of about {digits} digits"
     text = to_text(e)
     return text if len(text) <= 80 else text[:77] + "..."
 
@@ -192,6 +223,30 @@ def approx(e) -> complex:
     if not (math.isfinite(v.real) and math.isfinite(v.imag)):
         raise OverflowError("beyond the range of floating point numbers")
     return v
+
+
+def _unreal_call(name, args) -> str | None:
+    try:
+        values = [approx(a) for a in args]
+        if name == "sqrt":
+            v = cmath.sqrt(values[0])
+        elif name == "Abs":
+            v = complex(abs(values[0]))
+        elif name == "sign":
+            v = 0j
+        elif name == "atan2":
+            if values[0] == 0 and values[1] == 0:
+                raise ValueError("atan2(0, 0)")
+            v = complex(math.atan2(values[0].real, values[1].real))
+        else:
+            v = _CMATH[FUNCTIONS[name]](values[0])
+        if not (math.isfinite(v.real) and math.isfinite(v.imag)):
+            raise OverflowError
+    except OverflowError:
+        return "is too large a number (beyond about 1.8e308)"
+    except (ValueError, ZeroDivisionError, TypeError, KeyError):
+        return "is not a defined real number"
+    return None
 
 
 def _unreal_number(e) -> str | None:
@@ -334,6 +389,16 @@ class _Walker:
         # power: refuse huge integer powers before sympy computes them
         if right.is_Number and abs(right) > MAX_POWER:
             raise ExprError(f"exponent {right} is larger than the limit {MAX_POWER}")
+        if left.has(sp.nan, sp.zoo) or right.has(sp.nan, sp.zoo):
+            raise ExprError("the expression is undefined (a division by zero or an infinite value)")
+        if right.is_Integer and not left.is_Number:
+            # before sympy combines (x**8)**8 or distributes (1e308*m)**23 = 1e7084*m**23
+            if left.is_Pow and left.exp.is_Integer and abs(left.exp * right) > MAX_POWER:
+                raise ExprError(f"the power {left.exp * right} (after combining nested powers) is larger than the "
+                                f"limit {MAX_POWER}")
+            if coefficient_digits(left) * abs(int(right)) > MAX_COEFFICIENT_DIGITS:
+                raise ExprError(f"({_short(left)})**{right} would hold numbers beyond the floats (more than "
+                                f"{MAX_COEFFICIENT_DIGITS} digits); scale it, or name a large number as a parameter")
         if left.is_Number and right.is_Number and left != 0:
             # a power of numbers is evaluated at once: bound the size of the result
             size = float(abs(right)) * max(abs(sp.log(abs(left), 2).evalf(5)), 1)
@@ -360,7 +425,16 @@ class _Walker:
         if len(node.args) != _ARITY[name]:
             raise ExprError(f"{name}() takes {_ARITY[name]} argument(s), found {len(node.args)}")
         args = [self.visit(a, depth) for a in node.args]
-        return FUNCTIONS[name](*args)
+        if all(a.is_number for a in args):
+            # a function of numbers: sympy would evaluate it at once, with as many digits as the
+            # number needs (exp(exp(exp(10)))); measured in floats first, refused past them
+            why = _unreal_call(name, args)
+            if why:
+                raise ExprError(f"{name}({', '.join(_short(a) for a in args)}) {why}")
+        value = FUNCTIONS[name](*args)
+        if value.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise ExprError(f"{name}({', '.join(_short(a) for a in args)}) is undefined")
+        return value
 
 
 _OPNAMES = {ast.FloorDiv: "//", ast.Mod: "%", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|",

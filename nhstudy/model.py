@@ -11,8 +11,10 @@ from pathlib import Path
 import sympy as sp
 
 from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text, load_yaml
-from .derive.budget import MAX_SUBSTITUTED_NODES, input_stage, size_problem, substituted_sizes
+from .derive.budget import input_stage, size_problem
 from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
+from .model_checks import (check_eliminations, check_generated_names, check_kinetic, check_mass_rows,
+                           generated_name)
 from .resources import find_bundled, is_file
 from .yaml_reader import number_hint
 
@@ -64,26 +66,6 @@ class Symmetry:
 
 
 _QUANTITIES: dict = {}
-
-
-def generated_name(name, coordinates, constraints, quantities=None) -> str | None:
-    """What nhstudy itself calls ``name`` (a momentum p_<coordinate>, a multiplier
-    lambda_<constraint>, time, pi or a named kinematic quantity of the body form), or None. A
-    declared name equal to one of these would silently mean two things (a parameter p_x made the
-    Hamiltonian 0), so it is refused."""
-    if not isinstance(name, str):
-        return None
-    if name == "t":
-        return "time"
-    if name == "pi":
-        return "the number pi"
-    if name.startswith("p_") and name[2:] in coordinates:
-        return f"the momentum conjugate to the coordinate {name[2:]}"
-    if name.startswith("lambda_") and name[7:] in constraints:
-        return f"the multiplier of the constraint {name[7:]}"
-    if quantities is not None and quantities.is_name(name):
-        return "a named kinematic quantity of the body form (w_F_i, e_F_i_G_j, r_P_i, v_P_i)"
-    return None
 
 
 @dataclass(frozen=True)
@@ -358,7 +340,7 @@ def _build(doc) -> Model:
             potential = potential + generated.potential
             elements, described = generated.elements, dict(generated.description)
     if kinetic is not None and not has_bodies and kinetic_ok:
-        _check_kinetic(P, data, kinetic, coords, params_values)
+        check_kinetic(P, data, kinetic, coords)
 
     # -- constraints
     cons = data.get("constraints", {}) or {}
@@ -441,7 +423,7 @@ def _build(doc) -> Model:
             seen_names.add(cname)
             nonholo.append(Nonholonomic(cname, e))
 
-    _check_eliminations(P, cons, holo)
+    check_eliminations(P, cons, holo)
 
     # -- forces
     forces = {}
@@ -509,22 +491,9 @@ def _build(doc) -> Model:
             invariants[iname] = qty.expand(e) if allowed else e
 
     if kinetic is not None and not has_bodies and not P.items:
-        _check_mass_rows(P, data, kinetic, coords, holo, nonholo, params_values)
-    cnames = [h.name for h in holo] + [c.name for c in nonholo]
-    quantities = None
-    if generated is not None:
-        from .bodies.quantities import Quantities
-        quantities = Quantities(body_spec, coords)
-    for section, names in (("coordinates", coords), ("parameters", [p.name for p in params]),
-                           ("invariants", list(invariants))):
-        container = data.get(section)
-        for i, n in enumerate(names):
-            why = generated_name(n, coords, cnames, quantities)
-            if why and n not in ("t", "pi"):
-                P.add(f"{section}.{n}" if section != "coordinates" else f"coordinates[{coords.index(n)}]",
-                      f"'{n}' is the name nhstudy gives to {why}; a declared name may not be one of them (it "
-                      f"would mean two things): rename it", container, n if section != "coordinates" else
-                      coords.index(n))
+        check_mass_rows(P, data, kinetic, coords, holo, nonholo, params_values)
+    check_generated_names(P, data, coords, [p.name for p in params], list(invariants),
+                          [h.name for h in holo] + [c.name for c in nonholo], body_spec if generated else None)
     P.raise_if_any()
     digest = hashlib.sha256(Path(doc.path).read_bytes()).hexdigest()
     return Model(name=name, title=str(title), source=str(source), path=str(doc.path), sha256=digest,
@@ -532,76 +501,6 @@ def _build(doc) -> Model:
                  holonomic=tuple(holo), nonholonomic=tuple(nonholo), forces=forces, symmetries=tuple(syms),
                  invariants=invariants, elements=elements, hand_kinetic=hand_kinetic, bodies=described,
                  body_spec=body_spec if generated is not None else None)
-
-
-def _check_eliminations(P, cons, holo):
-    """Eliminated coordinates are substituted into each other's solutions: refuse a circle of them,
-    and a chain whose written-out solution would be too large (each one using the last twice
-    doubles it)."""
-    solutions = {h.eliminate: h.solution for h in holo if h.eliminate}
-    sizes = substituted_sizes(solutions)
-    items = cons.get("holonomic") if isinstance(cons, dict) else None
-    for h in holo:
-        if not h.eliminate or sizes.get(h.eliminate, 0) <= MAX_SUBSTITUTED_NODES:
-            continue
-        idx = next((k for k, x in enumerate(items or []) if isinstance(x, dict) and x.get("name") == h.name), None)
-        item = items[idx] if idx is not None else None
-        P.add(f"constraints.holonomic[{idx}].eliminate" if idx is not None else f"contacts ({h.name})",
-              f"'{h.eliminate}' solved from this constraint and written out in the remaining coordinates "
-              f"would have more than {MAX_SUBSTITUTED_NODES} nodes, or the eliminated coordinates depend on each "
-              f"other in a circle; keep some of these constraints (drop eliminate) so multipliers enforce them",
-              item, "eliminate")
-
-
-def _check_kinetic(P, data, T, coords, values):
-    """T is a quadratic form in the velocities plus terms linear in them and terms without them,
-    with a quadratic part that is not zero (a kinetic energy linear in the velocities has a zero mass
-    matrix; one of higher degree has no mass matrix at all)."""
-    vels = [vel(c) for c in coords]
-    used = [v for v in vels if T.has(v)]
-    if not used:
-        P.add("kinetic", f"found {to_text(T)[:80]}, which does not depend on any velocity; expected a "
-                         f"kinetic energy quadratic in {', '.join(v.name for v in vels) or 'the velocities'}",
-              data, "kinetic")
-        return
-    quadratic = False
-    for i, v in enumerate(used):
-        for w in used[i:]:
-            h = sp.diff(T, v, w)
-            left = sorted(s.name for s in h.free_symbols if is_velocity(s))
-            if left:
-                P.add("kinetic", f"must be quadratic in the velocities (a quadratic form plus terms linear in "
-                                 f"them), but d2T/d{v.name}d{w.name} still contains {', '.join(left)}: a term of "
-                                 f"higher degree, or a function of a velocity", data, "kinetic")
-                return
-            quadratic = quadratic or h != 0
-    if not quadratic:
-        P.add("kinetic", "is linear in the velocities, so the mass matrix d2T/du2 is zero; expected a kinetic "
-                         "energy with a quadratic part such as m/2*dot(x)**2", data, "kinetic")
-
-
-def _check_mass_rows(P, data, T, coords, holo, nonholo, values):
-    """A velocity that T does not involve (at the parameter values) and that no constraint ties to the
-    others makes the mass matrix singular everywhere: refused here rather than when integrating."""
-    subs = {sym(k): sp.Float(v) for k, v in values.items()}
-    eliminated = {h.eliminate: h.solution for h in holo if h.eliminate}
-    elim_vels = [vel(c) for c, sol in eliminated.items()]
-    for c in coords:
-        if c in eliminated:
-            continue
-        v = vel(c)
-        row = [sp.diff(T, v, vel(d)).xreplace(subs) for d in coords]
-        if any(r != 0 for r in row):
-            continue
-        if any(T.has(ev) and sol.has(sym(c)) for ev, sol in zip(elim_vels, eliminated.values())):
-            continue
-        tied = any(n.expr.has(v) for n in nonholo) or any(h.expr.has(sym(c)) for h in holo if not h.eliminate)
-        if tied:
-            continue
-        at = " at the parameter values" if any(sp.diff(T, v, vel(d)) != 0 for d in coords) else ""
-        P.add("kinetic", f"does not involve dot({c}){at}, and no constraint determines it: the mass matrix is "
-                         f"singular (a zero mass or inertia?); expected every velocity in the kinetic energy",
-              data, "kinetic")
 
 
 def _solve_elimination(P, item, where, e, target, coords, eliminated):

@@ -335,8 +335,9 @@ def _solution(P, item, where, model, values, seen, i):
         if not isinstance(k, str) or not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", k):
             P.add(kw, f"found the name {k!r}; expected letters, digits and _", raw_c, k)
             continue
-        if k in taken:
-            P.add(kw, f"'{k}' is already a coordinate, parameter or reserved name; choose another", raw_c, k)
+        if k in taken or model.generated_name(k):
+            P.add(kw, f"'{k}' is already a coordinate, parameter or reserved name"
+                      + (f" ({model.generated_name(k)})" if k not in taken else "") + "; choose another", raw_c, k)
             continue
         v = _value(P, raw_c, k, kw, values)
         if v is not None:

@@ -30,6 +30,8 @@ def slow(n):
     return settings(max_examples=n, **_COMMON)
 
 
+pytestmark = pytest.mark.filterwarnings("ignore::hypothesis.errors.HypothesisWarning")   # large reprs of examples
+
 SYSTEM_DATA = {name: bundled("systems", name) for name in SYSTEMS}
 STUDY_DATA = {name: bundled("studies", name) for name in STUDIES}
 TEXTS = [(ROOT / "systems" / f"{n}.yaml").read_text() for n in SYSTEMS] + \

@@ -13,7 +13,7 @@ import re
 
 import sympy as sp
 
-from ..derive.budget import MAX_SUBSTITUTED_NODES, substituted_sizes
+from ..derive.budget import MAX_SUBSTITUTED_NODES, reaches_itself, substituted_sizes
 from ..errors import did_you_mean
 from ..expr import ExprError, is_velocity, parse, sym, velocity_of
 
@@ -88,6 +88,10 @@ def parse_definitions(raw, P, container, model) -> dict:
             P.add(where, f"'{name}' is already a coordinate or parameter of {model.name}; a definition needs a "
                          f"new name", raw, name)
             continue
+        if model.generated_name(name) and name not in taken:
+            P.add(where, f"'{name}' is the name nhstudy gives to {model.generated_name(name)}; a definition needs a "
+                         f"new name", raw, name)
+            continue
         if name in model.invariants:
             P.add(where, f"'{name}' is already an invariant of {model.name} "
                          f"({model.invariants[name]}); use it directly or choose a new name", raw, name)
@@ -110,7 +114,7 @@ def parse_definitions(raw, P, container, model) -> dict:
             broken.add(name)
     # size: written out with every definition it uses substituted (a chain of squares doubles each step)
     sizes = substituted_sizes({**model.invariants, **out})
-    big = {n for n in out if sizes.get(n, 0) > MAX_SUBSTITUTED_NODES and not _circular(n, out)}
+    big = {n for n in out if sizes.get(n, 0) > MAX_SUBSTITUTED_NODES and not reaches_itself(n, out)}
     for name in sorted(big, key=lambda n: sizes.get(n, 0)):
         if not any(s.name in big for s in out[name].free_symbols):     # where it grows past the limit
             P.add(f"definitions.{name}", f"written out with the definitions it uses, this expression would have more "
@@ -137,18 +141,6 @@ def parse_definitions(raw, P, container, model) -> dict:
     for name in broken:
         out.setdefault(name, sym(name))
     return out
-
-
-def _circular(name, defs) -> bool:
-    seen, stack = set(), [name]
-    while stack:
-        for s in defs.get(stack.pop(), sp.Integer(0)).free_symbols:
-            if s.name == name:
-                return True
-            if s.name in defs and s.name not in seen:
-                seen.add(s.name)
-                stack.append(s.name)
-    return False
 
 
 def _unknown(e, allowed, coordinates):
@@ -247,5 +239,9 @@ class Checker:
             clash = [x for x in v if x in self.names.base()]
             if clash:
                 self.add(key, f"{', '.join(clash)} already name(s) a coordinate, parameter, invariant or definition; "
+                              f"constants need new names")
+            made = [x for x in v if x not in clash and self.names.model.generated_name(x)]
+            if made:
+                self.add(key, f"{made[0]} is the name nhstudy gives to {self.names.model.generated_name(made[0])}; "
                               f"constants need new names")
         return list(v)

@@ -35,10 +35,11 @@ from dataclasses import dataclass
 import sympy as sp
 
 from ..errors import InputError, Problem
+from ..expr import MAX_COEFFICIENT_DIGITS, coefficient_digits
 
 __all__ = ["BudgetExceeded", "StageTimeout", "time_limit", "ops", "DEFAULT_SECONDS", "STAGE_SECONDS",
            "stage_seconds", "set_stage_seconds", "working_on", "current_work", "expanded_terms",
-           "MAX_EXPANDED_TERMS", "size_problem", "substituted_sizes", "MAX_SUBSTITUTED_NODES", "REFIRE_SECONDS", "input_stage", "ADVICE"]
+           "MAX_EXPANDED_TERMS", "size_problem", "substituted_sizes", "MAX_SUBSTITUTED_NODES", "reaches_itself", "REFIRE_SECONDS", "input_stage", "ADVICE"]
 
 DEFAULT_SECONDS = 30.0
 STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
@@ -290,6 +291,19 @@ def substituted_sizes(exprs: dict, cap: int = MAX_SUBSTITUTED_NODES + 1) -> dict
     return sizes
 
 
+def reaches_itself(name, exprs: dict) -> bool:
+    """Whether exprs[name] refers to name again through the other entries (by symbol name)."""
+    seen, stack = set(), [name]
+    while stack:
+        for s in exprs.get(stack.pop(), sp.Integer(0)).free_symbols:
+            if s.name == name:
+                return True
+            if s.name in exprs and s.name not in seen:
+                seen.add(s.name)
+                stack.append(s.name)
+    return False
+
+
 def size_problem(e, limit: int = MAX_EXPANDED_TERMS) -> str | None:
     """Why a written expression is too large for the symbolic stages, or None."""
     n = expanded_terms(e, limit + 1)
@@ -297,4 +311,13 @@ def size_problem(e, limit: int = MAX_EXPANDED_TERMS) -> str | None:
         return (f"multiplied out, this expression would have more than {limit} terms, which the symbolic "
                 f"stages cannot afford; write it in a smaller form (or introduce a coordinate or parameter "
                 f"for a repeated part)")
+    if _deepest_digits(e) > MAX_COEFFICIENT_DIGITS:
+        return (f"multiplied out, this expression would hold numbers beyond the floats (more than "
+                f"{MAX_COEFFICIENT_DIGITS} digits); scale it, or name a large number as a parameter")
     return None
+
+
+def _deepest_digits(e) -> float:
+    memo = {}
+    coefficient_digits(e, memo)
+    return max(memo.values(), default=0.0)

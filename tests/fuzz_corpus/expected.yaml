@@ -23,7 +23,11 @@ out_regular_file.yaml: {command: run, out: regular_file, exit: 2, says: ["is a r
 billion_laughs_title.yaml: {command: validate, exit: 2, says: ["aliases expand to 8335593975 nodes from 38 written"]}
 huge_file: {generate: sparse_5gb, command: validate, exit: 2, says: ["larger than the limit 2000000"]}
 binomial_64.yaml: {command: validate, exit: 2, says: ["potential: multiplied out", "more than 20000 terms"]}
-exponential_tower.yaml: {command: validate, exit: 2, says: ["exp(exp(exp(exp(10)))) is too large a number"]}
+exponential_tower.yaml: {command: validate, exit: 2, says: ["potential: exp(exp(10)) is too large a number"]}
+number_tower_inside_sin.yaml: {command: derive, exit: 2, says: ["kinetic: exp(exp(10)) is too large a number"]}
+number_distributed_by_a_power.yaml: {command: derive, exit: 2, says: ["kinetic: (", "would hold numbers beyond the floats", "potential: exponent -67"]}
+numbers_beyond_the_floats_when_expanded.yaml: {command: derive, exit: 2, says: ["kinetic: (x + 1", "**23 would hold numbers beyond the floats"]}
+atan2_of_zeros.yaml: {command: validate, exit: 2, says: ["kinetic: atan2(0, 0) is not a defined real number"]}
 sin_nested_150.yaml: {command: validate, exit: 2, says: ["potential: expression nested deeper than 100 levels"]}
 definitions_squaring_chain.yaml: {command: validate, exit: 2, says: ["definitions.d12: written out", "1 problem(s)"]}
 elimination_squaring_chain.yaml: {command: validate, exit: 2, says: ["constraints.holonomic[", "more than 20000 nodes"]}
@@ -44,6 +48,7 @@ nan_initial_value.yaml: {command: validate, exit: 2, says: ["simulations[0].init
 
 # -- wrong answers with exit 0 ----------------------------------------------------------------------
 parameter_named_momentum.yaml: {command: validate, exit: 2, says: ["parameters.p_x", "momentum conjugate to the coordinate x"]}
+definition_named_momentum.yaml: {command: validate, exit: 2, says: ["definitions.p_x", "momentum conjugate to the coordinate x"]}
 parameter_named_multiplier.yaml: {command: validate, exit: 2, says: ["parameters.lambda_roll", "multiplier of the constraint roll"]}
 unicode_time.yaml: {command: validate, exit: 2, says: ["non-ASCII character '𝐭'", "it would read as 't'"]}
 duplicate_keys.yaml: {command: validate, exit: 2, says: ["duplicate_keys.yaml:2", "the key 'm' appears twice", "duplicate_keys.yaml:5", "the key 'kinetic' appears twice"]}

@@ -1,0 +1,122 @@
+"""Checks of a system file that need the whole of it: names nhstudy itself generates, the kinetic
+energy's form and inertia, and the size of chains of eliminations. Each adds located problems to
+the file's Problems collector (nhstudy.model._build calls them once the parts they read are valid).
+"""
+from __future__ import annotations
+
+import sympy as sp
+
+from .derive.budget import MAX_SUBSTITUTED_NODES, reaches_itself, substituted_sizes
+from .expr import is_velocity, sym, to_text, vel
+
+__all__ = ["generated_name", "check_generated_names", "check_kinetic", "check_mass_rows", "check_eliminations"]
+
+
+def generated_name(name, coordinates, constraints, quantities=None) -> str | None:
+    """What nhstudy itself calls ``name`` (a momentum p_<coordinate>, a multiplier
+    lambda_<constraint>, time, pi or a named kinematic quantity of the body form), or None. A
+    declared name equal to one of these would silently mean two things (a parameter p_x made the
+    Hamiltonian 0), so it is refused."""
+    if not isinstance(name, str):
+        return None
+    if name == "t":
+        return "time"
+    if name == "pi":
+        return "the number pi"
+    if name.startswith("p_") and name[2:] in coordinates:
+        return f"the momentum conjugate to the coordinate {name[2:]}"
+    if name.startswith("lambda_") and name[7:] in constraints:
+        return f"the multiplier of the constraint {name[7:]}"
+    if quantities is not None and quantities.is_name(name):
+        return "a named kinematic quantity of the body form (w_F_i, e_F_i_G_j, r_P_i, v_P_i)"
+    return None
+
+
+def check_generated_names(P, data, coords, params, invariants, constraints, body_spec=None):
+    """Coordinates, parameters and invariants may not have a name nhstudy gives to something else."""
+    quantities = None
+    if body_spec is not None:
+        from .bodies.quantities import Quantities
+        quantities = Quantities(body_spec, coords)
+    for section, names in (("coordinates", coords), ("parameters", params), ("invariants", invariants)):
+        container = data.get(section)
+        for n in names:
+            why = generated_name(n, coords, constraints, quantities)
+            if why and n not in ("t", "pi"):            # those two are refused as reserved words already
+                key = coords.index(n) if section == "coordinates" else n
+                P.add(f"coordinates[{key}]" if section == "coordinates" else f"{section}.{n}",
+                      f"'{n}' is the name nhstudy gives to {why}; a declared name may not be one of them (it "
+                      f"would mean two things): rename it", container, key)
+
+
+def check_eliminations(P, cons, holo):
+    """Eliminated coordinates are substituted into each other's solutions: refuse a circle of them,
+    and a chain whose written-out solution would be too large (each one using the last twice
+    doubles it)."""
+    solutions = {h.eliminate: h.solution for h in holo if h.eliminate}
+    sizes = substituted_sizes(solutions)
+    items = cons.get("holonomic") if isinstance(cons, dict) else None
+    big = {c for c, n in sizes.items() if n > MAX_SUBSTITUTED_NODES}
+    for h in holo:
+        if not h.eliminate or h.eliminate not in big:
+            continue
+        if any(s.name in big for s in h.solution.free_symbols) and not reaches_itself(h.eliminate, solutions):
+            continue                  # reported where the chain grows past the limit
+        idx = next((k for k, x in enumerate(items or []) if isinstance(x, dict) and x.get("name") == h.name), None)
+        item = items[idx] if idx is not None else None
+        P.add(f"constraints.holonomic[{idx}].eliminate" if idx is not None else f"contacts ({h.name})",
+              f"'{h.eliminate}' solved from this constraint and written out in the remaining coordinates "
+              f"would have more than {MAX_SUBSTITUTED_NODES} nodes, or the eliminated coordinates depend on each "
+              f"other in a circle; keep some of these constraints (drop eliminate) so multipliers enforce them",
+              item, "eliminate")
+
+
+def check_kinetic(P, data, T, coords):
+    """T is a quadratic form in the velocities plus terms linear in them and terms without them,
+    with a quadratic part that is not zero (a kinetic energy linear in the velocities has a zero mass
+    matrix; one of higher degree has no mass matrix at all)."""
+    vels = [vel(c) for c in coords]
+    used = [v for v in vels if T.has(v)]
+    if not used:
+        P.add("kinetic", f"found {to_text(T)[:80]}, which does not depend on any velocity; expected a "
+                         f"kinetic energy quadratic in {', '.join(v.name for v in vels) or 'the velocities'}",
+              data, "kinetic")
+        return
+    quadratic = False
+    for i, v in enumerate(used):
+        for w in used[i:]:
+            h = sp.diff(T, v, w)
+            left = sorted(s.name for s in h.free_symbols if is_velocity(s))
+            if left:
+                P.add("kinetic", f"must be quadratic in the velocities (a quadratic form plus terms linear in "
+                                 f"them), but d2T/d{v.name}d{w.name} still contains {', '.join(left)}: a term of "
+                                 f"higher degree, or a function of a velocity", data, "kinetic")
+                return
+            quadratic = quadratic or h != 0
+    if not quadratic:
+        P.add("kinetic", "is linear in the velocities, so the mass matrix d2T/du2 is zero; expected a kinetic "
+                         "energy with a quadratic part such as m/2*dot(x)**2", data, "kinetic")
+
+
+def check_mass_rows(P, data, T, coords, holo, nonholo, values):
+    """A velocity that T does not involve (at the parameter values) and that no constraint ties to the
+    others makes the mass matrix singular everywhere: refused here rather than when integrating."""
+    subs = {sym(k): sp.Float(v) for k, v in values.items()}
+    eliminated = {h.eliminate: h.solution for h in holo if h.eliminate}
+    elim_vels = [vel(c) for c, sol in eliminated.items()]
+    for c in coords:
+        if c in eliminated:
+            continue
+        v = vel(c)
+        row = [sp.diff(T, v, vel(d)).xreplace(subs) for d in coords]
+        if any(r != 0 for r in row):
+            continue
+        if any(T.has(ev) and sol.has(sym(c)) for ev, sol in zip(elim_vels, eliminated.values())):
+            continue
+        tied = any(n.expr.has(v) for n in nonholo) or any(h.expr.has(sym(c)) for h in holo if not h.eliminate)
+        if tied:
+            continue
+        at = " at the parameter values" if any(sp.diff(T, v, vel(d)) != 0 for d in coords) else ""
+        P.add("kinetic", f"does not involve dot({c}){at}, and no constraint determines it: the mass matrix is "
+                         f"singular (a zero mass or inertia?); expected every velocity in the kinetic energy",
+              data, "kinetic")

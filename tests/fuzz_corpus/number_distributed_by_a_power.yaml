@@ -1,0 +1,9 @@
+name: fuzzed
+parameters: {m: 1, g: 9.81}
+coordinates: [x, y]
+kinetic: 'm/2*(dot(x)**2 + dot(y)**2)*(2 + sin(-(((1e308)*(m))**23)))'
+potential: '-(-((0.1)**-67))'
+constraints:
+  nonholonomic:
+    - {name: roll, expr: 'dot(x) - y*dot(y)'}
+forces: {x: '0'}
