@@ -158,8 +158,12 @@ class Model:
     def with_parameters(self, values: dict) -> "Model":
         """A new model with some parameter defaults overridden."""
         known = {p.name for p in self.parameters}
-        bad = [Problem(self.path, f"parameters.{k}", f"unknown parameter '{k}'{did_you_mean(k, known)}; "
-                       f"the system declares {', '.join(sorted(known)) or 'none'}") for k in values if k not in known]
+        if not isinstance(values, dict):
+            raise InputError([Problem(self.path, "parameters", f"found {brief(values)}; expected a mapping name: "
+                                                               f"number")])
+        bad = [Problem(self.path, f"parameters.{key_text(k)}", f"unknown parameter '{key_text(k)}'"
+                       f"{did_you_mean(k, known)}; the system declares {', '.join(sorted(known)) or 'none'}")
+               for k in values if k not in known]
         for k, v in values.items():
             if k in known and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
                 bad.append(Problem(self.path, f"parameters.{k}", f"found {brief(v)}; expected a finite number"))

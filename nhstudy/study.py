@@ -39,7 +39,7 @@ REPORT_FORMATS = ("html", "pdf", "json")
 SIM_KEYS = ("name", "initial", "t_end", "method", "rtol", "atol", "samples", "stabilize", "project",
             "step", "max_step", "baumgarte", "parameters")
 SOL_KEYS = ("name", "description", "constants", "expr", "t_end", "method", "rtol", "atol", "samples")
-NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]*$")
+NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}$")   # names become file names: bounded
 DEFAULT_SOLUTION_ERROR = 1.0e-6
 # limits of one simulation (README, "Limits"): output points, and steps implied by step or max_step;
 # steps and wall time are also enforced while integrating (nhstudy.simulate.driver)
@@ -183,7 +183,8 @@ def _name(P, item, where, seen, kind, i):
         P.add(where, f"required key 'name' is missing; each {kind} needs a name", item)
         return f"{kind}_{i}"
     if not isinstance(name, str) or not NAME_RE.match(name):
-        P.add(f"{where}.name", f"found {name!r}; expected a name of letters, digits, _ . -", item, "name")
+        P.add(f"{where}.name", f"found {brief(name)}; expected a name of letters, digits, _ . - (at most 64)", item,
+              "name")
         return f"{kind}_{i}"
     if name in seen:
         P.add(f"{where}.name", f"the {kind} name '{name}' is used twice", item, "name")

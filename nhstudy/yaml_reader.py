@@ -7,7 +7,7 @@ What a file may not do (each is refused with its line, before anything else read
 
 * be larger than ``MAX_FILE_BYTES``, or not be a regular file (checked before it is read, and the
   read itself stops there: a 5 GB file or ``/dev/zero`` costs nothing);
-* contain control characters or invalid UTF-8;
+* contain control characters (raw, or written as escapes in a quoted string) or invalid UTF-8;
 * nest collections deeper than ``MAX_NESTING`` (the composer would recurse);
 * expand aliases into more than ``MAX_ALIAS_NODES`` nodes beyond those written (a billion laughs),
   or make an alias refer to itself;
@@ -116,6 +116,20 @@ def _number(constructor):
     return construct
 
 
+_CONTROL = {c for c in range(32) if chr(c) not in "\t\n\r"} | {127}
+
+
+def _construct_str(loader, node):
+    """A string may not carry a control character, even written as an escape ("\\0", "\\x07")."""
+    value = loader.construct_scalar(node)
+    bad = next((ch for ch in value if ord(ch) in _CONTROL), None)
+    if bad is not None:
+        raise ReadError(f"a string contains the control character U+{ord(bad):04X}; expected printable text",
+                        _line(node.start_mark))
+    return value
+
+
+_Loader.add_constructor("tag:yaml.org,2002:str", _construct_str)
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 _Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
 _Loader.add_constructor("tag:yaml.org,2002:int", _number(yaml.SafeLoader.construct_yaml_int))

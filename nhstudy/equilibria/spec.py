@@ -27,7 +27,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from ..errors import did_you_mean
+from ..errors import brief, did_you_mean
 from ..expr import ExprError, is_velocity, parse, velocity_of
 
 __all__ = ["EquilibriumSpec", "FamilySpec", "validate_equilibria", "ENTRY_KEYS"]
@@ -36,7 +36,7 @@ ENTRY_KEYS = ("name", "kind", "symmetries", "pin", "guess", "omega", "family", "
 FAMILY_KEYS = ("name", "expr", "parameter", "values", "start")
 VALUES_KEYS = ("from", "to", "num")
 KINDS = ("equilibrium", "relative_equilibrium")
-NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")   # names become file names: bounded
 MAX_POINTS = 5000
 
 
@@ -105,7 +105,8 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
         bad = False
         name = item.get("name", f"equilibrium_{i}")
         if not isinstance(name, str) or not NAME_RE.match(name):
-            P.add(f"{where}.name", f"found {name!r}; expected a name of letters, digits and _", item, "name")
+            P.add(f"{where}.name", f"found {brief(name)}; expected a name of letters, digits and _ (at most 64)", item,
+                  "name")
             bad = True
         elif name in seen:
             P.add(f"{where}.name", f"equilibrium name '{name}' is used twice", item, "name")

@@ -8,7 +8,7 @@ list_as_coordinate.yaml: {command: validate, exit: 2, says: ["coordinates[0]: fo
 list_as_formulation.yaml: {command: validate, exit: 2, says: ["formulations[0]: found ['hamiltonian']"]}
 list_as_claim_name.yaml: {command: validate, exit: 2, says: ["claims[0].name: found ['a']", "claims[1].trace"]}
 nul_in_title.yaml: {command: validate, exit: 2, says: ["nul_in_title.yaml:2", "control character U+0000"]}
-nul_escape_in_title.yaml: {command: validate, exit: 0, says: ["ok:"]}
+nul_escape_in_title.yaml: {command: validate, exit: 2, says: ["nul_escape_in_title.yaml:2", "a string contains the control character U+0000"]}
 int_400_digits.yaml: {command: validate, exit: 2, says: ["int_400_digits.yaml:2", "integer of 400 digits"]}
 int_5000_digits.yaml: {command: validate, exit: 2, says: ["integer of 5000 digits"]}
 nested_1000_deep.yaml: {command: validate, exit: 2, says: ["nested_1000_deep.yaml:2", "nested deeper than 64 levels"]}
@@ -17,6 +17,7 @@ empty_system.yaml: {command: validate, exit: 2, says: ["empty_system.yaml:2: sys
 family_without_values.yaml: {command: validate, exit: 2, says: ["equilibria[0].family", "'values' is missing"]}
 out_dangling_symlink.yaml: {command: run, out: dangling_symlink, exit: 2, says: ["is a symbolic link", "does not exist"]}
 out_unwritable_parent.yaml: {command: run, out: unwritable_parent, exit: 2, says: ["cannot be created", "nothing was run"]}
+simulation_name_too_long_for_a_file.yaml: {command: run, exit: 2, says: ["simulations[0].name", "(at most 64)"]}
 out_regular_file.yaml: {command: run, out: regular_file, exit: 2, says: ["is a regular file, not a directory"]}
 
 # -- work without bounds ----------------------------------------------------------------------------
