@@ -14,7 +14,8 @@ tampered or mismatched entry is ignored and rewritten: the worst a hostile file 
 folder can do is be ignored, or, if it is a well-formed entry for exactly these inputs, supply
 equations (data) in place of derived ones; a cache folder is to be shared only with those one
 would let edit the system files. Compiled code is never stored: ``cached_compile`` compiles
-(symengine LLVM, 0.1-2 s for the bundled systems) from the (cached) symbolic equations.
+from the (cached) symbolic equations (symengine LLVM; measured on 2 cores, 0.02-0.35 s for the
+bundled systems and 2.0 s for the bicycle, where loading pickled machine code took 4.4 s).
 
 A derivation in which a formulation ran out of its time budget is not stored (its status depends on
 the machine's speed and ``--time-limit``, not only on the inputs).
@@ -137,8 +138,8 @@ def cached_derive(model, formulations=None):
 
 def cached_compile(equations, parameters: dict | None = None, backend: str | None = None):
     """``nhstudy.compile(equations, parameters)``. Compiled machine code is never cached (it would
-    have to be loaded as code); compiling from the symbolic equations takes 0.1-2 s for the bundled
-    systems."""
+    have to be loaded as code); compiling from the symbolic equations takes 0.02-2 s for the
+    bundled systems."""
     from ..numeric import compile as compile_
     stats["compile"] += 1
     return compile_(equations, parameters, backend)
