@@ -2,8 +2,9 @@
 
     run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False) -> RunOutcome
 
-The output directory is built in a sibling staging directory and swapped in with renames only
-when everything has been written, so a run that fails midway leaves the previous report intact.
+The output directory is checked before any work, built in a sibling staging directory and swapped
+in with renames under a lock only when everything has been written (nhstudy.outdir), so a run that
+fails midway, is interrupted or is killed leaves the previous report intact.
 Exit status (DESIGN.md): 0 every check passed; 1 a check or a simulation failed, or a regression
 against the baseline; 2 invalid input (raised as InputError before anything is written).
 """
@@ -322,9 +323,6 @@ def _agreement(ctx):
         out[name]["max_disagreement"] = v
         out[name]["states"] = len(states)
     return out, (max(dis.values()) if states else None)
-
-
-# -- the atomic output directory: nhstudy.outdir ------------------------------------------------
 
 
 # -- the pipeline -------------------------------------------------------------------------------

@@ -35,7 +35,7 @@ from .codec import CodecError, Unstorable, decode, encode
 from .derivation import derivation_from_payload, derivation_payload
 from .store import FORMAT, read_entry, stats, write_entry
 
-__all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "derive_key", "compile_key", "stats",
+__all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "derive_key", "stats",
            "enabled", "code_fingerprint", "FORMAT"]
 
 # the code a cached result depends on: a change to any of these files invalidates every entry
@@ -85,21 +85,6 @@ def _derive_inputs(model, formulations=None) -> dict:
 def derive_key(model, formulations=None) -> str:
     from .store import key_of
     return key_of(_derive_inputs(model, formulations))
-
-
-def compile_key(equations, parameters: dict | None = None, backend: str | None = None) -> str:
-    """What a compiled problem depends on (kept for callers that key their own records by it)."""
-    from .store import key_of
-    from ..numeric import default_backend
-    eq = equations
-    content = "|".join(sp.srepr(x) for x in (
-        eq.q, eq.u, eq.t, eq.qdot, eq.mass_matrix, eq.forcing, eq.constraint_matrix, eq.constraint_affine,
-        eq.constraint_bias, sorted(eq.holonomic.items()), eq.energy, eq.forces,
-        sorted((k, v) for k, v in eq.eliminated.items())))
-    return key_of(_inputs("compile", formulation=eq.formulation, system=eq.system,
-                          equations=hashlib.sha256(content.encode()).hexdigest(),
-                          defaults=eq.parameter_values, parameters=parameters or {},
-                          backend=backend or default_backend(), constraint_names=list(eq.constraint_names)))
 
 
 def _timed_out(der) -> bool:
