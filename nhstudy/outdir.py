@@ -7,7 +7,8 @@
   (exit 2) before anything is derived.
 * ``staging_dir(out_dir)``: a fresh ``.NAME.staging-*`` folder next to it. While a run is alive
   its staging folder is locked (flock on the folder itself); the next run into the same place
-  removes the staging and ``.NAME.old-*`` folders that no live run holds (a killed run's).
+  removes the staging and ``.NAME.old-*`` folders that no live run holds (a killed run's), after
+  putting back an earlier report that a kill in the middle of a swap left only as ``.NAME.old-*``.
 * ``swap_in(staging, out_dir)``: replaces ``out_dir`` by renames under a lock file in the parent
   (``.NAME.lock``, removed afterwards), so two runs finishing at the same instant both succeed
   and the later one's report is the one left, whole.
@@ -123,8 +124,14 @@ def _lock_dir(path: Path, blocking: bool) -> int | None:
 
 
 def _remove_stale(out_dir: Path) -> list:
-    """Staging and old folders of ``out_dir`` that no live run holds (killed runs'): removed."""
+    """Staging and old folders of ``out_dir`` that no live run holds (killed runs'): removed. A run
+    killed between the two renames of its swap left the earlier report as ``.NAME.old-*`` and no
+    ``NAME``: that report is put back first."""
     removed = []
+    olds = [p for p in out_dir.parent.glob(f".{out_dir.name}.old-*") if p.is_dir() and not p.is_symlink()]
+    if olds and not out_dir.exists() and not out_dir.is_symlink():
+        newest = max(olds, key=lambda p: p.stat().st_mtime)
+        os.rename(newest, out_dir)
     for prefix in (f".{out_dir.name}.staging-", f".{out_dir.name}.old-"):
         for p in out_dir.parent.glob(prefix + "*"):
             if not p.is_dir() or p.is_symlink() or p in map(Path, _held):

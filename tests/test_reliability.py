@@ -259,6 +259,19 @@ def test_stale_staging_folders_are_removed_and_live_ones_kept(tmp_path):
     assert run(f, out).exit_code == 0 and not live.exists() and other.is_dir()
 
 
+def test_a_report_left_aside_by_a_kill_during_the_swap_is_put_back(tmp_path):
+    f = study(tmp_path)
+    out = tmp_path / "out"
+    assert run(f, out).exit_code == 0
+    before = (out / "results.json").read_bytes()
+    os.rename(out, tmp_path / ".out.old-killed")          # as a SIGKILL between the two renames leaves it
+    assert not out.exists()
+    staging = staging_dir(out)                            # the next run into the same place ...
+    assert (out / "results.json").read_bytes() == before  # ... puts the earlier report back first
+    swap_in(staging, out)
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
 def _swap_many(args):
     out, tag, n = args
     for i in range(n):

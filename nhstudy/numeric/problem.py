@@ -69,8 +69,9 @@ class NumericProblem:
         return K, r
 
     def __getstate__(self):
-        # the symbolic equations are not pickled with the compiled code: nhstudy.cache re-attaches
-        # the caller's (equal, by the cache key) equations, which saves unpickling them twice
+        # the symbolic equations are not pickled with the compiled code (a caller that sends a
+        # problem to another process re-attaches its own equations); nhstudy's on-disk cache stores
+        # no compiled code at all
         state = dict(self.__dict__)
         state["equations"] = None
         return state
