@@ -12,7 +12,10 @@ The printer :func:`to_text` writes expressions back into the same language.
 from __future__ import annotations
 
 import ast
+import cmath
 import keyword
+import math
+import unicodedata
 from functools import lru_cache
 
 import sympy as sp
@@ -20,11 +23,11 @@ from sympy.printing.str import StrPrinter
 
 __all__ = [
     "ExprError", "parse", "to_text", "sym", "vel", "acc", "TIME", "FUNCTIONS",
-    "MAX_LENGTH", "is_velocity", "velocity_of",
+    "MAX_LENGTH", "is_velocity", "velocity_of", "not_real_at", "coefficient_digits", "MAX_COEFFICIENT_DIGITS",
 ]
 
 MAX_LENGTH = 20_000
-MAX_DEPTH = 200
+MAX_DEPTH = 100    # nesting levels (a long sum or product counts as one): sympy recurses per level
 MAX_POWER = 64          # integer exponents above this (in magnitude) are refused
 MAX_INTEGER = 10**15    # integer literals above this are refused
 MAX_RESULT_BITS = 4096  # a power of numbers may not produce a larger number
@@ -70,18 +73,23 @@ def velocity_of(s: sp.Symbol) -> str:
     return s.name[4:-1]
 
 
-def parse(text, *, allow_dot: bool = True) -> sp.Expr:
-    """Parse ``text`` into a sympy expression, or raise :class:`ExprError`."""
+def parse(text, *, allow_dot: bool = True, max_length: int = MAX_LENGTH) -> sp.Expr:
+    """Parse ``text`` into a sympy expression, or raise :class:`ExprError`.
+
+    ``max_length`` is for nhstudy's own cache entries (large derived expressions); every other
+    limit is the same for them as for a user's file."""
     if isinstance(text, bool):
         raise ExprError(f"found the boolean {text!r}; expected a number or an expression")
     if isinstance(text, (int, float)):
         return _number(text)
     if not isinstance(text, str):
-        raise ExprError(f"found {type(text).__name__} {text!r}; expected an expression string")
-    if len(text) > MAX_LENGTH:
-        raise ExprError(f"expression of {len(text)} characters is longer than the limit of {MAX_LENGTH}")
+        from .errors import brief
+        raise ExprError(f"found {type(text).__name__} {brief(text)}; expected an expression string")
+    if len(text) > max_length:
+        raise ExprError(f"expression of {len(text)} characters is longer than the limit of {max_length}")
     if not text.strip():
         raise ExprError("found an empty expression; expected e.g. 'm*g*y'")
+    _ascii(text)
     kw = next((w for w in _words(text) if keyword.iskeyword(w)), None)
     if kw:
         raise ExprError(f"'{kw}' is a reserved word and cannot be a name; use another name such as '{kw}_'")
@@ -101,7 +109,196 @@ def parse(text, *, allow_dot: bool = True) -> sp.Expr:
     result = _Walker(allow_dot).visit(tree.body, 0)
     if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise ExprError("the expression is undefined (a division by zero or an infinite value)")
+    _check_result(result)
     return result
+
+
+def _ascii(text):
+    """Names are ASCII: Python would NFKC-normalise a Unicode name (bold 𝐭 becomes time t)."""
+    for col, ch in enumerate(text, 1):
+        if ord(ch) > 127:
+            name = unicodedata.name(ch, "")
+            folded = unicodedata.normalize("NFKC", ch)
+            hint = (f"; it would read as '{folded}': write '{folded}' if that is meant" if folded.isascii()
+                    and folded.strip() else "")
+            raise ExprError(f"non-ASCII character '{ch}' (U+{ord(ch):04X}{' ' + name if name else ''}) at column "
+                            f"{col}; names are ASCII letters, digits and _{hint}")
+
+
+def _check_result(e):
+    """Refuse what is not a real expression of real symbols, or too large an integer power (after
+    sympy combined nested powers, such as ((x**8)**8)**8)."""
+    if e.has(sp.I):
+        raise ExprError("the expression is not real (it evaluates to a complex number, such as sqrt(-1) or "
+                        "log(-1)); expected a real expression")
+    for sub in sp.preorder_traversal(e):
+        if sub.is_Pow:
+            if sub.exp.is_Number and abs(sub.exp) > MAX_POWER:
+                raise ExprError(f"the power {sub.exp} (after combining nested powers) is larger than the "
+                                f"limit {MAX_POWER}")
+            if not sub.exp.is_integer and _never_nonnegative(sub.base):
+                raise ExprError(f"{to_text(sub)} is not a real number" if sub.base.is_number else
+                                f"{to_text(sub)} is not real for any real values of its names (the base is "
+                                f"negative)")
+        elif isinstance(sub, sp.log) and _never_positive(sub.args[0]):
+            raise ExprError(f"{to_text(sub)} is not real for any real values of its names")
+        if sub.is_number and not sub.is_Atom or sub.is_Integer or sub.is_Rational:
+            why = _unreal_number(sub)
+            if why:
+                raise ExprError(f"{_short(sub)} {why}")
+
+
+MAX_COEFFICIENT_DIGITS = 300       # numbers of a multiplied-out expression stay within the floats
+
+
+def coefficient_digits(e, _memo=None) -> float:
+    """An upper estimate of log10 of the largest number in ``sp.expand(e)`` (without expanding):
+    (x + 1e308)**23 would hold 1e7084, which no float and no printed text can carry."""
+    memo = {} if _memo is None else _memo
+    if e in memo:
+        return memo[e]
+    if e.is_Number:
+        v = abs(e)
+        d = 0.0 if v == 0 else max(0.0, math.log10(float(v.p)) - math.log10(float(v.q))) \
+            if e.is_Rational and not e.is_Integer and max(abs(e.p), e.q) < 10 ** 300 else \
+            max(0.0, math.log10(abs(int(e)))) if e.is_Integer and e != 0 else 0.0
+    elif e.is_Add:
+        d = max((coefficient_digits(a, memo) for a in e.args), default=0.0) + math.log10(max(1, len(e.args)))
+    elif e.is_Mul:
+        d = sum(coefficient_digits(a, memo) for a in e.args)
+    elif e.is_Pow and e.exp.is_Integer and e.exp > 0:
+        d = coefficient_digits(e.base, memo) * int(e.exp)
+    else:
+        d = 0.0                      # a function's arguments are multiplied out on their own
+        for a in e.args:
+            coefficient_digits(a, memo)
+    memo[e] = d
+    return d
+
+
+def _short(e) -> str:
+    if e.is_Rational and max(abs(int(e.p)), int(e.q)).bit_length() > 300:
+        digits = int(max(abs(int(e.p)), int(e.q)).bit_length() * 0.30103) + 1
+        return f"a number of about {digits} digits"
+    text = to_text(e)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
+_CMATH = {sp.sin: cmath.sin, sp.cos: cmath.cos, sp.tan: cmath.tan, sp.asin: cmath.asin, sp.acos: cmath.acos,
+          sp.atan: cmath.atan, sp.sinh: cmath.sinh, sp.cosh: cmath.cosh, sp.tanh: cmath.tanh, sp.exp: cmath.exp,
+          sp.log: cmath.log}
+
+
+def approx(e) -> complex:
+    """The value of an expression without free symbols, in double precision, or OverflowError
+    (beyond the floats) / ValueError (undefined). Never sympy's evalf: a tower such as
+    exp(exp(exp(exp(10)))) would make it work with numbers of millions of digits."""
+    if e.is_Integer or e.is_Rational:
+        v = complex(e.p / e.q)
+    elif e.is_Float:
+        v = complex(float(e))
+    elif e is sp.pi:
+        v = complex(math.pi)
+    elif e is sp.E:
+        v = complex(math.e)
+    elif e is sp.I:
+        v = 1j
+    elif e.is_Add:
+        v = sum((approx(a) for a in e.args), 0j)
+    elif e.is_Mul:
+        v = 1 + 0j
+        for a in e.args:
+            v *= approx(a)
+    elif e.is_Pow:
+        b, x = approx(e.base), approx(e.exp)
+        if b == 0 and x.real < 0:
+            raise ValueError("division by zero")
+        v = (b.real ** x.real + 0j) if b.imag == 0 and x.imag == 0 and (b.real >= 0 or x.real == int(x.real)) \
+            else b ** x
+    elif type(e) in _CMATH:
+        v = _CMATH[type(e)](approx(e.args[0]))
+    elif isinstance(e, sp.atan2):
+        y, x = approx(e.args[0]), approx(e.args[1])
+        v = complex(math.atan2(y.real, x.real)) if y.imag == 0 and x.imag == 0 else complex("nan")
+    elif isinstance(e, sp.Abs):
+        v = complex(abs(approx(e.args[0])))
+    elif isinstance(e, sp.sign):
+        a = approx(e.args[0])
+        v = complex((a.real > 0) - (a.real < 0)) if a.imag == 0 else complex("nan")
+    else:
+        raise ValueError(f"{type(e).__name__} cannot be evaluated")
+    if not (math.isfinite(v.real) and math.isfinite(v.imag)):
+        raise OverflowError("beyond the range of floating point numbers")
+    return v
+
+
+def _unreal_call(name, args) -> str | None:
+    try:
+        values = [approx(a) for a in args]
+        if name == "sqrt":
+            v = cmath.sqrt(values[0])
+        elif name == "Abs":
+            v = complex(abs(values[0]))
+        elif name == "sign":
+            v = 0j
+        elif name == "atan2":
+            if values[0] == 0 and values[1] == 0:
+                raise ValueError("atan2(0, 0)")
+            v = complex(math.atan2(values[0].real, values[1].real))
+        else:
+            v = _CMATH[FUNCTIONS[name]](values[0])
+        if not (math.isfinite(v.real) and math.isfinite(v.imag)):
+            raise OverflowError
+    except OverflowError:
+        return "is too large a number (beyond about 1.8e308)"
+    except (ValueError, ZeroDivisionError, TypeError, KeyError):
+        return "is not a defined real number"
+    return None
+
+
+def _unreal_number(e) -> str | None:
+    """Why a number (an expression without names) is not a real number of double precision, or None."""
+    try:
+        v = approx(e)
+    except OverflowError:
+        return "is too large a number (beyond about 1.8e308)"
+    except (ValueError, ZeroDivisionError, TypeError):
+        return "is not a defined real number"
+    if abs(v.imag) > 1e-12 * max(1.0, abs(v.real)):
+        return "is not a real number"
+    return None
+
+
+def _small(e, limit=60):
+    for k, _ in enumerate(sp.preorder_traversal(e)):
+        if k >= limit:
+            return False
+    return True
+
+
+def _never_nonnegative(base):
+    return _small(base) and base.is_negative is True
+
+
+def _never_positive(arg):
+    return _small(arg) and arg.is_nonpositive is True
+
+
+def not_real_at(expr, values: dict) -> str | None:
+    """Why a part of ``expr`` that depends on parameters only is not a real, finite number at their
+    ``values`` ({name: float}), or None. (Parts that depend on the state are watched while
+    integrating: nhstudy.simulate leaves the domain with a recorded failure.)"""
+    for sub in sp.preorder_traversal(expr):
+        if sub.is_Atom or not (sub.is_Pow or isinstance(sub, sp.Function)):
+            continue
+        names = sub.free_symbols
+        if not names or any(s.name not in values for s in names):
+            continue
+        why = _unreal_number(sub.xreplace({s: sp.Float(values[s.name]) for s in names}))
+        if why:
+            shown = ", ".join(f"{s.name} = {values[s.name]:g}" for s in sorted(names, key=lambda s: s.name))
+            return f"{_short(sub)} {why} at the parameter values ({shown})"
+    return None
 
 
 def _words(text):
@@ -166,26 +363,49 @@ class _Walker:
             return operand
         raise ExprError(f"operator '{_describe(node)}' is not allowed; expected + - * / **")
 
+    def _chain(self, node, depth, kinds):
+        """a + b - c + ... (or a * b / c ...) as one n-ary sum (product): a long sum is a chain of
+        ast nodes as deep as it has terms, but not a deep expression."""
+        items = []
+        while isinstance(node, ast.BinOp) and type(node.op) in kinds:
+            items.append((type(node.op), node.right))
+            node = node.left
+        args = [self.visit(node, depth)]
+        for kind, right in reversed(items):
+            value = self.visit(right, depth)
+            if kind is ast.Sub:
+                value = -value
+            elif kind is ast.Div:
+                if value == 0:
+                    raise ExprError("division by zero")
+                value = 1 / value
+            args.append(value)
+        return sp.Add(*args) if kinds[0] is ast.Add else sp.Mul(*args)
+
     def visit_BinOp(self, node, depth):
         ops = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/", ast.Pow: "**"}
         kind = type(node.op)
         if kind not in ops:
             raise ExprError(f"operator '{_OPNAMES.get(kind, kind.__name__)}' is not allowed; expected + - * / **")
+        if kind in (ast.Add, ast.Sub):
+            return self._chain(node, depth, (ast.Add, ast.Sub))
+        if kind in (ast.Mult, ast.Div):
+            return self._chain(node, depth, (ast.Mult, ast.Div))
         left = self.visit(node.left, depth)
         right = self.visit(node.right, depth)
-        if kind is ast.Add:
-            return left + right
-        if kind is ast.Sub:
-            return left - right
-        if kind is ast.Mult:
-            return left * right
-        if kind is ast.Div:
-            if right == 0:
-                raise ExprError("division by zero")
-            return left / right
         # power: refuse huge integer powers before sympy computes them
         if right.is_Number and abs(right) > MAX_POWER:
             raise ExprError(f"exponent {right} is larger than the limit {MAX_POWER}")
+        if left.has(sp.nan, sp.zoo) or right.has(sp.nan, sp.zoo):
+            raise ExprError("the expression is undefined (a division by zero or an infinite value)")
+        if right.is_Integer and not left.is_Number:
+            # before sympy combines (x**8)**8 or distributes (1e308*m)**23 = 1e7084*m**23
+            if left.is_Pow and left.exp.is_Integer and abs(left.exp * right) > MAX_POWER:
+                raise ExprError(f"the power {left.exp * right} (after combining nested powers) is larger than the "
+                                f"limit {MAX_POWER}")
+            if coefficient_digits(left) * abs(int(right)) > MAX_COEFFICIENT_DIGITS:
+                raise ExprError(f"({_short(left)})**{right} would hold numbers beyond the floats (more than "
+                                f"{MAX_COEFFICIENT_DIGITS} digits); scale it, or name a large number as a parameter")
         if left.is_Number and right.is_Number and left != 0:
             # a power of numbers is evaluated at once: bound the size of the result
             size = float(abs(right)) * max(abs(sp.log(abs(left), 2).evalf(5)), 1)
@@ -212,7 +432,16 @@ class _Walker:
         if len(node.args) != _ARITY[name]:
             raise ExprError(f"{name}() takes {_ARITY[name]} argument(s), found {len(node.args)}")
         args = [self.visit(a, depth) for a in node.args]
-        return FUNCTIONS[name](*args)
+        if all(a.is_number for a in args):
+            # a function of numbers: sympy would evaluate it at once, with as many digits as the
+            # number needs (exp(exp(exp(10)))); measured in floats first, refused past them
+            why = _unreal_call(name, args)
+            if why:
+                raise ExprError(f"{name}({', '.join(_short(a) for a in args)}) {why}")
+        value = FUNCTIONS[name](*args)
+        if value.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise ExprError(f"{name}({', '.join(_short(a) for a in args)}) is undefined")
+        return value
 
 
 _OPNAMES = {ast.FloorDiv: "//", ast.Mod: "%", ast.MatMult: "@", ast.BitAnd: "&", ast.BitOr: "|",

@@ -3,21 +3,30 @@ from __future__ import annotations
 
 import hashlib
 import keyword
+import math
 import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import sympy as sp
 
-from .errors import InputError, Problem, Problems, did_you_mean, load_yaml
-from .expr import FUNCTIONS, ExprError, is_velocity, parse, sym, to_text, vel, velocity_of
-from .resources import find_bundled
+from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text, load_yaml
+from .derive.budget import input_stage, size_problem
+from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
+from .model_checks import (check_eliminations, check_generated_names, check_kinetic, check_mass_rows,
+                           generated_name)
+from .resources import find_bundled, is_file
+from .yaml_reader import number_hint
 
-__all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file"]
+__all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file",
+           "generated_name"]
 
 NAME_RE = re.compile(r"^[a-z][a-z0-9_]*$")
 IDENT_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 RESERVED = {"t", "pi", "dot", *FUNCTIONS}
+
+LOAD_ADVICE = ("make the expressions smaller (a bounded size, no deep nesting), drop 'eliminate' where a "
+               "closed-form solution is hard, or raise --time-limit")
 
 TOP_KEYS = ("name", "title", "source", "parameters", "coordinates", "kinetic", "potential",
             "constraints", "forces", "symmetries", "invariants", "frames", "points", "bodies", "particles",
@@ -96,6 +105,25 @@ class Model:
             hit = _QUANTITIES[key] = (self.body_spec, Quantities(self.body_spec, self.coordinates))
         return hit[1]
 
+    def generated_name(self, name) -> str | None:
+        """What nhstudy calls ``name`` in this system's derived quantities, or None (see
+        :func:`generated_name`)."""
+        cons = [h.name for h in self.holonomic] + [c.name for c in self.nonholonomic]
+        return generated_name(name, self.coordinates, cons, self.quantities)
+
+    def expressions(self):
+        """(YAML path, expression) of everything the file declares (for checks at parameter values)."""
+        yield "kinetic", self.kinetic
+        yield "potential", self.potential
+        for i, h in enumerate(self.holonomic):
+            yield f"constraints.holonomic.{h.name}", h.expr
+        for c in self.nonholonomic:
+            yield f"constraints.nonholonomic.{c.name}", c.expr
+        for k, e in self.forces.items():
+            yield f"forces.{k}", e
+        for k, e in self.invariants.items():
+            yield f"invariants.{k}", e
+
     @property
     def written_kinetic(self) -> sp.Expr:
         """The kinetic energy the file writes out (all of it unless the system has bodies)."""
@@ -130,11 +158,15 @@ class Model:
     def with_parameters(self, values: dict) -> "Model":
         """A new model with some parameter defaults overridden."""
         known = {p.name for p in self.parameters}
-        bad = [Problem(self.path, f"parameters.{k}", f"unknown parameter '{k}'{did_you_mean(k, known)}; "
-                       f"the system declares {', '.join(sorted(known)) or 'none'}") for k in values if k not in known]
+        if not isinstance(values, dict):
+            raise InputError([Problem(self.path, "parameters", f"found {brief(values)}; expected a mapping name: "
+                                                               f"number")])
+        bad = [Problem(self.path, f"parameters.{key_text(k)}", f"unknown parameter '{key_text(k)}'"
+                       f"{did_you_mean(k, known)}; the system declares {', '.join(sorted(known)) or 'none'}")
+               for k in values if k not in known]
         for k, v in values.items():
-            if k in known and (isinstance(v, bool) or not isinstance(v, (int, float))):
-                bad.append(Problem(self.path, f"parameters.{k}", f"found {v!r}; expected a number"))
+            if k in known and (isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v)):
+                bad.append(Problem(self.path, f"parameters.{k}", f"found {brief(v)}; expected a finite number"))
         if bad:
             raise InputError(bad)
         params = tuple(replace(p, value=float(values[p.name])) if p.name in values else p for p in self.parameters)
@@ -148,7 +180,7 @@ def resolve_file(kind: str, ref, relative_to: Path | None = None) -> Path:
     if relative_to is not None and not path.is_absolute():
         candidates.insert(0, Path(relative_to) / path)
     for c in candidates:
-        if c.is_file():
+        if is_file(c):
             return c
     bundled = find_bundled(kind, str(ref))
     if bundled is not None:
@@ -169,8 +201,9 @@ def load_system(path, parameters: dict | None = None) -> Model:
     Every problem in the file is collected first and raised together as one :class:`InputError`.
     """
     path = resolve_system(path)
-    doc = load_yaml(path)
-    model = _build(doc)
+    with input_stage(path, f"validating {path}", advice=LOAD_ADVICE):
+        doc = load_yaml(path)
+        model = _build(doc)
     if parameters:
         model = model.with_parameters(parameters)
     return model
@@ -188,30 +221,35 @@ def _build(doc) -> Model:
 
     name = data.get("name", "")
     if "name" in data and (not isinstance(name, str) or not NAME_RE.match(name)):
-        P.add("name", f"found {name!r}; expected an identifier of lowercase letters, digits and _", data, "name")
+        P.add("name", f"found {brief(name)}; expected an identifier of lowercase letters, digits and _", data, "name")
+        name = name if isinstance(name, str) else ""
     title = data.get("title", name)
     source = data.get("source", "")
+    title, source = (title if isinstance(title, str) else name), (source if isinstance(source, str) else "")
     for key in ("title", "source"):
         if key in data and not isinstance(data[key], str):
-            P.add(key, f"found {data[key]!r}; expected a string", data, key)
+            P.add(key, f"found {brief(data[key])}; expected a string", data, key)
 
     # -- coordinates
+    before_coords = len(P.items)
     coords = data.get("coordinates", [])
     if not isinstance(coords, list) or not coords:
         if "coordinates" in data:
-            P.add("coordinates", f"found {coords!r}; expected a non-empty list of names such as [x, y, phi]",
+            P.add("coordinates", f"found {brief(coords)}; expected a non-empty list of names such as [x, y, phi]",
                   data, "coordinates")
         coords = []
     clean = []
     for i, c in enumerate(coords):
         if not isinstance(c, str) or not IDENT_RE.match(c) or keyword.iskeyword(c) or c in RESERVED:
-            hint = f"; '{c}' is reserved" if c in RESERVED or (isinstance(c, str) and keyword.iskeyword(c)) else ""
-            P.add(f"coordinates[{i}]", f"found {c!r}; expected a name of letters, digits and _{hint}", coords, i)
+            reserved = isinstance(c, str) and (c in RESERVED or keyword.iskeyword(c))
+            hint = f"; '{c}' is reserved" if reserved else ""
+            P.add(f"coordinates[{i}]", f"found {brief(c)}; expected a name of letters, digits and _{hint}", coords, i)
         elif c in clean:
             P.add(f"coordinates[{i}]", f"coordinate '{c}' is declared twice", coords, i)
         else:
             clean.append(c)
     coords = clean
+    coords_ok = len(P.items) == before_coords
 
     # -- parameters
     params = []
@@ -219,12 +257,13 @@ def _build(doc) -> Model:
     if not isinstance(raw_params, dict):
         P.add("parameters", f"found {type(raw_params).__name__}; expected a mapping name: value", data, "parameters")
         raw_params = {}
+    declared_bad = set()          # parameters with a bad value: reported once, not again where used
     for pname, spec in raw_params.items():
-        where = f"parameters.{pname}"
+        where = f"parameters.{key_text(pname)}"
         if not isinstance(pname, str) or not IDENT_RE.match(pname) or keyword.iskeyword(pname) or pname in RESERVED:
             extra = " (a reserved word: choose another name)" if isinstance(pname, str) and (
                 keyword.iskeyword(pname) or pname in RESERVED) else ""
-            P.add(where, f"found the name {pname!r}{extra}; expected a name of letters, digits and _",
+            P.add(where, f"found the name {brief(pname)}{extra}; expected a name of letters, digits and _",
                   raw_params, pname)
             continue
         if pname in coords:
@@ -237,13 +276,22 @@ def _build(doc) -> Model:
             value = spec.get("value", 0)
             desc, unit = spec.get("description"), spec.get("unit")
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            P.add(where, f"found {value!r}; expected a number, or a mapping with value/description/unit",
-                  raw_params, pname)
+            P.add(where, f"found {brief(value)}; expected a number, or a mapping with value/description/unit"
+                  + number_hint(value), raw_params, pname)
+            declared_bad.add(pname)
             continue
+        if not math.isfinite(value):
+            P.add(where, f"found {value}; expected a finite number", raw_params, pname)
+            declared_bad.add(pname)
+            continue
+        for k, v in (("description", desc), ("unit", unit)):
+            if v is not None and not isinstance(v, (str, int, float)):
+                P.add(f"{where}.{k}", f"found {brief(v)}; expected a string", spec, k)
         params.append(Parameter(pname, float(value), None if desc is None else str(desc),
                                 None if unit is None else str(unit)))
-    pnames = {p.name for p in params}
+    pnames = {p.name for p in params} | declared_bad
 
+    params_values = {p.name: p.value for p in params}
     positions = set(coords) | pnames | {"t"}
     everything = positions | {f"dot({c})" for c in coords}
 
@@ -258,6 +306,11 @@ def _build(doc) -> Model:
             e = parse(text, allow_dot=allow_dot)
         except ExprError as exc:
             P.add(where, f"{exc} (found {text!r})" if isinstance(text, str) and len(text) < 80 else str(exc),
+                  container, key)
+            return None
+        unreal = not_real_at(e, params_values) or size_problem(e)
+        if unreal:
+            P.add(where, unreal if "multiplied out" in unreal else f"{unreal}; expected an expression that is real",
                   container, key)
             return None
         names = allowed if allowed is not None else everything
@@ -275,7 +328,9 @@ def _build(doc) -> Model:
             P.add(where, f"may not depend on {', '.join(disallowed)}", container, key)
         return e
 
+    before_kinetic = len(P.items)
     kinetic = expr_at(data, "kinetic", "kinetic", required=not has_bodies)
+    kinetic_ok = coords_ok and len(P.items) == before_kinetic and not declared_bad
     potential = expr_at(data, "potential", "potential", allow_dot=False, required=False)
     if potential is None:
         potential = sp.Integer(0)
@@ -288,10 +343,8 @@ def _build(doc) -> Model:
             kinetic = hand_kinetic + generated.kinetic
             potential = potential + generated.potential
             elements, described = generated.elements, dict(generated.description)
-    if kinetic is not None:
-        vels = [vel(c) for c in coords]
-        if kinetic.free_symbols and all(kinetic.diff(v) == 0 for v in vels):
-            P.add("kinetic", "the kinetic energy does not depend on any velocity dot(q)", data, "kinetic")
+    if kinetic is not None and not has_bodies and kinetic_ok:
+        check_kinetic(P, data, kinetic, coords)
 
     # -- constraints
     cons = data.get("constraints", {}) or {}
@@ -374,6 +427,8 @@ def _build(doc) -> Model:
             seen_names.add(cname)
             nonholo.append(Nonholonomic(cname, e))
 
+    check_eliminations(P, cons, holo)
+
     # -- forces
     forces = {}
     raw_forces = data.get("forces", {}) or {}
@@ -439,6 +494,10 @@ def _build(doc) -> Model:
         if e is not None:
             invariants[iname] = qty.expand(e) if allowed else e
 
+    if kinetic is not None and not has_bodies and not P.items:
+        check_mass_rows(P, data, kinetic, coords, holo, nonholo, params_values)
+    check_generated_names(P, data, coords, [p.name for p in params], list(invariants),
+                          [h.name for h in holo] + [c.name for c in nonholo], body_spec if generated else None)
     P.raise_if_any()
     digest = hashlib.sha256(Path(doc.path).read_bytes()).hexdigest()
     return Model(name=name, title=str(title), source=str(source), path=str(doc.path), sha256=digest,
@@ -449,6 +508,9 @@ def _build(doc) -> Model:
 
 
 def _solve_elimination(P, item, where, e, target, coords, eliminated):
+    if not isinstance(target, str):
+        P.add(f"{where}.eliminate", f"found {brief(target)}; expected the name of a coordinate", item, "eliminate")
+        return None
     if target not in coords:
         P.add(f"{where}.eliminate", f"'{target}' is not a coordinate{did_you_mean(target, coords)}", item,
               "eliminate")

@@ -27,7 +27,7 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from ..errors import did_you_mean
+from ..errors import brief, did_you_mean
 from ..expr import ExprError, is_velocity, parse, velocity_of
 
 __all__ = ["EquilibriumSpec", "FamilySpec", "validate_equilibria", "ENTRY_KEYS"]
@@ -36,7 +36,7 @@ ENTRY_KEYS = ("name", "kind", "symmetries", "pin", "guess", "omega", "family", "
 FAMILY_KEYS = ("name", "expr", "parameter", "values", "start")
 VALUES_KEYS = ("from", "to", "num")
 KINDS = ("equilibrium", "relative_equilibrium")
-NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+NAME_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,63}$")   # names become file names: bounded
 MAX_POINTS = 5000
 
 
@@ -105,12 +105,14 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
         bad = False
         name = item.get("name", f"equilibrium_{i}")
         if not isinstance(name, str) or not NAME_RE.match(name):
-            P.add(f"{where}.name", f"found {name!r}; expected a name of letters, digits and _", item, "name")
+            P.add(f"{where}.name", f"found {brief(name)}; expected a name of letters, digits and _ (at most 64)", item,
+                  "name")
             bad = True
         elif name in seen:
             P.add(f"{where}.name", f"equilibrium name '{name}' is used twice", item, "name")
             bad = True
-        seen.add(name)
+        if isinstance(name, str):
+            seen.add(name)
 
         syms = item.get("symmetries", []) or []
         if not isinstance(syms, list) or not all(isinstance(s, str) for s in syms):
@@ -269,7 +271,11 @@ def _family(P, fam, where, item, coords, params, relative):
             ok = False
     values = fam.get("values")
     grid = ()
-    if values is not None:
+    if values is None:
+        ok = False             # reported by check_keys (required) or as null here
+        if "values" in fam:
+            P.add(f"{where}.values", "found nothing (null); expected a mapping {from, to, num}", fam, "values")
+    else:
         if not isinstance(values, dict):
             P.add(f"{where}.values", f"found {values!r}; expected a mapping {{from, to, num}}", fam, "values")
             ok = False
@@ -292,6 +298,10 @@ def _family(P, fam, where, item, coords, params, relative):
                     ok = False
                 else:
                     grid = tuple(float(f"{float(a) + (float(b) - float(a)) * j / (num - 1):.12g}") for j in range(num))
+                    if not all(math.isfinite(g) for g in grid):
+                        P.add(f"{where}.values", f"the range from {a} to {b} is too wide to divide into {num} "
+                                                 f"points; expected finite values", fam, "values")
+                        ok, grid = False, ()
             else:
                 ok = False
     start = fam.get("start")

@@ -14,7 +14,7 @@ from ..errors import InputError, Problem
 from .answer import parse_answer
 from .disclosure import Disclosure
 from .judge import judge
-from .timelimit import TimeLimit, time_limit
+from ..derive.budget import StageTimeout, time_limit
 
 __all__ = ["grade_question", "answer_display", "VERDICTS"]
 
@@ -59,15 +59,18 @@ def grade_question(q, answer, ref, submission, assignment) -> dict:
                                                                    f"{q.shape.describe()})", where))]
         return _finish(q, out)
     parsed = None
+    limit_label = f"comparing the answer to question {q.id}"
     try:
-        with time_limit(assignment.time_limit):
+        with time_limit(assignment.time_limit, limit_label, stage=True):
             parsed, problems = parse_answer(answer, q, ref.names, submission.path, submission.doc)
             out["answer"] = answer_display(q, answer, parsed)
             if problems:
                 out.update(verdict="invalid", messages=[str(p) for p in problems])
                 return _finish(q, out)
             j = judge(q, parsed, ref, answer, submission.doc)
-    except TimeLimit:
+    except StageTimeout as exc:
+        if exc.what != limit_label:      # an outer limit (the command's --time-limit): not this question's
+            raise
         out["answer"] = answer_display(q, answer, parsed)
         j = {"verdict": "undetermined", "fraction": 0.0,
              "review": f"comparing this answer took longer than the limit of {assignment.time_limit:g} s"}

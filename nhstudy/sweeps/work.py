@@ -107,7 +107,7 @@ def montecarlo_chunk(chunk, shared) -> list:
             rec.update(status="failed", reason="; ".join(p.message for p in issues))
             out.append(rec)
             continue
-        res = integrate(problem, spec, x0, deadline=time.monotonic() + shared["time_limit"])
+        res = integrate(problem, spec, x0, wall_seconds=shared["time_limit"])
         if res.status != "ok":
             rec.update(status="failed", reason=res.message or "failed")
         funcs = {}
