@@ -77,6 +77,13 @@ class Document:
     def line(self, container, key):
         return self._lines.get(id(container), {}).get(key)
 
+    def merge_lines(self, new, *sources):
+        """Give the mapping ``new`` (built from ``sources``, later ones winning) their keys' lines."""
+        lines = {}
+        for s in sources:
+            lines.update(self._lines.get(id(s), {}))
+        self._lines[id(new)] = lines
+
 
 MAX_FILE_BYTES = 2_000_000
 

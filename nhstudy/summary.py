@@ -26,18 +26,26 @@ def summary_lines(results: dict, out_dir, files, exit_code: int) -> list:
         lines.append(f"  FAILED     {c['name']}{fig}" + (f": {_short(why)}" if why else ""))
     claims = results.get("claims")
     if claims:
-        by = {}
-        for c in claims:
-            by.setdefault(c.get("verdict") or "undetermined", []).append(c)
-        words = ", ".join(f"{len(by[v])} {v}" for v in ("confirmed", "refuted", "undetermined") if v in by)
-        lines.append(f"  {'claims':10s} {len(claims)}: {words}")
-        listed = [c for v in ("refuted", "undetermined") for c in by.get(v, [])]
+        from .verdicts import claim_counts
+        n = claim_counts(claims)
+        words = [f"{n['confirmed']} confirmed" if n["confirmed"] else "",
+                 f"{n['refuted']} refuted" if n["refuted"] else "",
+                 f"{n['typo']} typo{'s' if n['typo'] != 1 else ''} (refuted as printed, confirmed with a small repair)"
+                 if n["typo"] else "",
+                 f"{n['undetermined']} undetermined" + (f" ({n['unreadable']} unreadable as printed)"
+                                                        if n["unreadable"] else "") if n["undetermined"] else ""]
+        lines.append(f"  {'claims':10s} {len(claims)}: {', '.join(w for w in words if w)}")
+        listed = [c for c in claims if c.get("verdict") == "refuted" and not c.get("typo")]
+        listed += [c for c in claims if c.get("verdict") == "undetermined"]
+        listed += [c for c in claims if c.get("typo")]
         shown = [c for c in listed if c.get("must_hold")]
         shown += [c for c in listed if not c.get("must_hold")][:max(0, MAX_CLAIMS_LISTED - len(shown))]
         for c in listed:
             if any(c is x for x in shown):
                 mark = " (must hold)" if c.get("must_hold") else ""
-                lines.append(f"  {c.get('verdict') or 'undetermined':10s} {c.get('name')}{mark}")
+                word = "typo" if c.get("typo") else "unreadable" if c.get("unreadable") else \
+                    c.get("verdict") or "undetermined"
+                lines.append(f"  {word:10s} {c.get('name')}{mark}")
         if len(shown) < len(listed):
             lines.append(f"  {'':10s} … and {len(listed) - len(shown)} more, with their evidence, in the report")
     comp = results.get("comparison")

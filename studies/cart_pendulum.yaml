@@ -56,7 +56,7 @@ claims:
      assume: {F_amp: 0, T_amp: 0},
      note: "Q_y_k = m_k g counts gravity a second time: it is already in the potential (28)",
      equals: {x1: F, y1: m1*g, theta1: 0, x2: 0, y2: m2*g, theta2: T}}
-  - name: "(33), (34) as printed"
+  - name: "(33), (34)"
     source: "(33), (34)"
     matrix: equations_of_motion
     keep_holonomic: true
@@ -69,13 +69,9 @@ claims:
       y2: -m2*g + lambda_f4_hinge_y
       theta1: lambda_f2_slider_angle
       theta2: -b*(lambda_f3_hinge_x*cos(theta2) + lambda_f4_hinge_y*sin(theta2)) + T
-  - name: "(33) with lambda_3"
-    source: "(33), (45)"
-    matrix: equations_of_motion
-    keep_holonomic: true
-    assume: {F_amp: 0, T_amp: 0}
-    note: "(33) read with lambda_3 in place of lambda_k, as (45) has it"
-    equals: {x1: -lambda_f3_hinge_x + F, x2: lambda_f3_hinge_x}
+    reading:
+      - repair: "lambda_k -> lambda_3 in m_k x_k'' = (-1)^k lambda_k + (2-k) F, as (45) has it"
+        equals: {x1: -lambda_f3_hinge_x + F, x2: lambda_f3_hinge_x}
   - {name: "(35) multipliers", source: "(35)", matrix: multipliers, keep_holonomic: true,
      assume: {F_amp: 0, T_amp: 0}, equals: {f1_slider_height: m1*g, f2_slider_angle: 0}}
   - {name: "(39) mass matrix", source: "(39)", matrix: mass_matrix, must_hold: true,

@@ -50,8 +50,11 @@ equilibria:
     omega: {x_translation: 1, body_rotation: 1}
 
 # -- Claims: every numbered result of the thesis (seed 002) §3.7-3.15 that can be stated --------
-# Each is transcribed from the text extraction as printed; where the extraction has evidently lost
-# a dot or a letter, the literal reading and the restored reading are both claims (noted).
+# Each is transcribed from the text extraction as printed. Where the print has evidently lost a dot
+# or carries a misprint, the claim names the repair as a `reading:` (one sign, factor, index or
+# symbol; nhstudy checks it is that small): the verdict is then "refuted as printed; confirmed with
+# the repair" and the report counts it as a typo, not an error. Where the extraction is garbled
+# beyond one repair (3.95)-(3.97), the claim says `unreadable:` and the reading is checked instead.
 # Sign convention of every bracket: the thesis's, [f1, f2] = <df2 | X_f1> (nhstudy.derive.bracket).
 # The invariants sigma1..sigma17 are the system's; its sigma4 = e*dot(g) + f*dot(h) is the
 # S1-invariant one, where (3.151) prints e*dot(g) + h*dot(f) (not invariant; see the symmetry
@@ -79,14 +82,20 @@ claims:
   - {name: "(3.63) [dot(h), c]", source: "(3.63)", bracket: [dot(h), c_thesis], type: poisson,
      equals: 4/(M*R**2)*(h*dot(x)/(R*sqrt(g**2 + h**2)) - dot(f))}
   - {name: "(3.66) [x, dot(x)]", source: "(3.66)", bracket: [x, dot(x)], type: poisson, equals: -1/M}
+  # (3.67)-(3.70) print -1/(M R^2); the thesis's own (3.50) (X_e = -4/(M R^2) d/de') and (3.78)
+  # have -4/(M R^2): the same repair is tried for all four (it rescues (3.67), (3.68) only)
   - {name: "(3.67) [e, dot(e)]", trace: ["(3.50) [e, c]"],
-     source: "(3.67)", bracket: [e, dot(e)], type: poisson, equals: -1/(M*R**2)}
+     source: "(3.67)", bracket: [e, dot(e)], type: poisson, equals: -1/(M*R**2),
+     reading: [{repair: "-1/(M R^2) -> -4/(M R^2), as the thesis's (3.50) and (3.78) have it", equals: -4/(M*R**2)}]}
   - {name: "(3.68) [f, dot(f)]", trace: ["(3.50) [e, c]"],
-     source: "(3.68)", bracket: [f, dot(f)], type: poisson, equals: -1/(M*R**2)}
+     source: "(3.68)", bracket: [f, dot(f)], type: poisson, equals: -1/(M*R**2),
+     reading: [{repair: "-1/(M R^2) -> -4/(M R^2), as the thesis's (3.54) and (3.83) have it", equals: -4/(M*R**2)}]}
   - {name: "(3.69) [g, dot(g)]", trace: ["(3.59) [dot(g), c]"],
-     source: "(3.69)", bracket: [g, dot(g)], type: poisson, equals: -1/(M*R**2)}
+     source: "(3.69)", bracket: [g, dot(g)], type: poisson, equals: -1/(M*R**2),
+     reading: [{repair: "-1/(M R^2) -> -4/(M R^2), as for (3.67)", equals: -4/(M*R**2)}]}
   - {name: "(3.70) [h, dot(h)]", trace: ["(3.63) [dot(h), c]"],
-     source: "(3.70)", bracket: [h, dot(h)], type: poisson, equals: -1/(M*R**2)}
+     source: "(3.70)", bracket: [h, dot(h)], type: poisson, equals: -1/(M*R**2),
+     reading: [{repair: "-1/(M R^2) -> -4/(M R^2), as for (3.68)", equals: -4/(M*R**2)}]}
   - {name: "(3.66)-(3.70) [g, dot(h)] = 0", source: "(3.66)-(3.70): 'the non-zero Poisson brackets are'",
      bracket: [g, dot(h)], type: poisson, equals: 0}
   # the non-holonomic brackets
@@ -109,14 +118,12 @@ claims:
   - {name: "(3.83)", source: "(3.83)", bracket: [f, dot(f)], equals: -4/(M*R**2) + 4*4/(5*M*R**2)*h**2/(g**2 + h**2)}
   - {name: "(3.84)", trace: ["(3.59) [dot(g), c]", "(3.43) [c, tau*phi]"],
      source: "(3.84)", bracket: [f, dot(g)],
-     equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(g*dot(x)/(R*sqrt(g**2 + h**2)) - dot(e))}
+     equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(g*dot(x)/(R*sqrt(g**2 + h**2)) - dot(e)),
+     reading: [{repair: "{f, dot(g)} -> {dot(f), dot(g)}, a lost dot: (3.81) is {dot(e), dot(g)}", bracket: [dot(f), dot(g)]}]}
   - {name: "(3.85)", trace: ["(3.63) [dot(h), c]", "(3.43) [c, tau*phi]"],
      source: "(3.85)", bracket: [f, dot(h)],
-     equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(h*dot(x)/(R*sqrt(g**2 + h**2)) - dot(f))}
-  - {name: "(3.84) dot(f)", source: "(3.84)", note: "the extraction prints {f, dot(g)}; read as {dot(f), dot(g)} like (3.81)",
-     bracket: [dot(f), dot(g)], equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(g*dot(x)/(R*sqrt(g**2 + h**2)) - dot(e))}
-  - {name: "(3.85) dot(f)", source: "(3.85)", note: "the extraction prints {f, dot(h)}; read as {dot(f), dot(h)} like (3.82)",
-     bracket: [dot(f), dot(h)], equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(h*dot(x)/(R*sqrt(g**2 + h**2)) - dot(f))}
+     equals: -4*4/(5*M*R**2)*h/(g**2 + h**2)*(h*dot(x)/(R*sqrt(g**2 + h**2)) - dot(f)),
+     reading: [{repair: "{f, dot(h)} -> {dot(f), dot(h)}, a lost dot: (3.82) is {dot(e), dot(h)}", bracket: [dot(f), dot(h)]}]}
   - {name: "(3.86)", trace: ["(3.69) [g, dot(g)]", "(3.43) [c, tau*phi]"],
      source: "(3.86)", bracket: [g, dot(g)], equals: -4/(M*R**2)}
   - {name: "(3.87)", trace: ["(3.70) [h, dot(h)]", "(3.43) [c, tau*phi]"],
@@ -131,34 +138,49 @@ claims:
     equals: >-
       M/2*(dot(x)**2 + R**2*(g*dot(g) + h*dot(h))**2/(g**2 + h**2)) + M*R**2/8*(dot(e)**2 + dot(f)**2
       + dot(g)**2 + dot(h)**2) + M*G*R*sqrt(g**2 + h**2) + mu*M/2*(e**2 + f**2 + g**2 + h**2 + 1/(e*h - f*g)**2 - 3)
-  - {name: "(3.90) as printed", source: "(3.90)", rate: x,
-     equals: 4/5*dot(x) + R/5*(g*dot(e) + h*f)/sqrt(g**2 + h**2)}
-  - {name: "(3.90) h*dot(f)", source: "(3.90)", note: "the extraction prints h f; read as h dot(f)", rate: x,
-     equals: 4/5*dot(x) + R/5*(g*dot(e) + h*dot(f))/sqrt(g**2 + h**2)}
-  - {name: "(3.91) as printed", source: "(3.91)", rate: e,
-     equals: 1/5*dot(e) + 4/5*h*(dot(e)*h - f*g)/(g**2 + h**2) + 4/(5*R)*g*dot(x)/sqrt(g**2 + h**2)}
-  - {name: "(3.91) dot(f)*g", source: "(3.91)", note: "the extraction prints f g; read as dot(f) g", rate: e,
-     equals: 1/5*dot(e) + 4/5*h*(dot(e)*h - dot(f)*g)/(g**2 + h**2) + 4/(5*R)*g*dot(x)/sqrt(g**2 + h**2)}
-  - {name: "(3.92) as printed", source: "(3.92)", rate: f,
-     equals: 1/5*dot(f) + 4/5*g*(f*g - dot(e)*h)/(g**2 + h**2) + 4/(5*R)*h*dot(x)/sqrt(g**2 + h**2)}
-  - {name: "(3.92) dot(f)*g", source: "(3.92)", note: "the extraction prints f g; read as dot(f) g", rate: f,
-     equals: 1/5*dot(f) + 4/5*g*(dot(f)*g - dot(e)*h)/(g**2 + h**2) + 4/(5*R)*h*dot(x)/sqrt(g**2 + h**2)}
+  - {name: "(3.90)", source: "(3.90)", rate: x,
+     equals: 4/5*dot(x) + R/5*(g*dot(e) + h*f)/sqrt(g**2 + h**2),
+     reading: [{repair: "h f -> h dot(f), a lost dot", equals: 4/5*dot(x) + R/5*(g*dot(e) + h*dot(f))/sqrt(g**2 + h**2)}]}
+  - {name: "(3.91)", source: "(3.91)", rate: e,
+     equals: 1/5*dot(e) + 4/5*h*(dot(e)*h - f*g)/(g**2 + h**2) + 4/(5*R)*g*dot(x)/sqrt(g**2 + h**2),
+     reading: [{repair: "f g -> dot(f) g, a lost dot",
+                equals: 1/5*dot(e) + 4/5*h*(dot(e)*h - dot(f)*g)/(g**2 + h**2) + 4/(5*R)*g*dot(x)/sqrt(g**2 + h**2)}]}
+  - {name: "(3.92)", source: "(3.92)", rate: f,
+     equals: 1/5*dot(f) + 4/5*g*(f*g - dot(e)*h)/(g**2 + h**2) + 4/(5*R)*h*dot(x)/sqrt(g**2 + h**2),
+     reading: [{repair: "f g -> dot(f) g, a lost dot",
+                equals: 1/5*dot(f) + 4/5*g*(dot(f)*g - dot(e)*h)/(g**2 + h**2) + 4/(5*R)*h*dot(x)/sqrt(g**2 + h**2)}]}
   - {name: "(3.93)", trace: ["(3.88) energy", "(3.86)", "(3.87)", "(3.71)-(3.87) {g, dot(h)} = 0"],
      source: "(3.93)", rate: g, equals: dot(g) + 4*g*(g*dot(g) + h*dot(h))/(g**2 + h**2)}
   - {name: "(3.94)", trace: ["(3.88) energy", "(3.86)", "(3.87)", "(3.71)-(3.87) {g, dot(h)} = 0"],
      source: "(3.94)", rate: h, equals: dot(h) + 4*h*(g*dot(g) + h*dot(h))/(g**2 + h**2)}
-  - name: "(3.95) as printed"
+  # (3.95)-(3.97): the extraction has lost dots and brackets (terms odd in the velocities in an
+  # acceleration, which a reversible system cannot have; a missing term); the printed text is
+  # kept for the record, the reading restores it, and the reading is what is checked
+  - name: "(3.95)"
     source: "(3.95)"
-    note: the extraction of (3.95) has lost dots (f dot(h) for what is presumably dot(f) dot(h) ...); no restored reading is unique, so only the printed text is checked
+    unreadable: >-
+      the extraction has lost dots: (dot(e) g + f dot(h)) and f dot(h)^2 dot(h) are odd in the velocities,
+      which no term of an acceleration of this reversible system is
     rate: dot(x)
     equals: >-
       -4*mu/(5*R)*(e*g + f*h)/sqrt(g**2 + h**2) + R/5*(dot(e)*g + f*dot(h))/sqrt(g**2 + h**2)
       + 4*R/5*(dot(e)*g**2*dot(g) + g*dot(g)*g*dot(h) + dot(e)*g*h*dot(h) + f*dot(h)**2*dot(h))/sqrt(g**2 + h**2)**3
       - 1/5*dot(x)*(g*dot(g) + h*dot(h))/(g**2 + h**2)
       - 4/5*dot(x)*(g**3*dot(g) + g*dot(g)*h**2 + g**2*h*dot(h) + h**3*dot(h))/(g**2 + h**2)**2
-  - name: "(3.96) as printed"
+    reading:
+      - repair: >-
+          dots restored: (dot(e) dot(g) + dot(f) dot(h)), and the third numerator read as
+          (dot(e) g + dot(f) h)(g dot(g) + h dot(h)) term by term
+        equals: >-
+          -4*mu/(5*R)*(e*g + f*h)/sqrt(g**2 + h**2) + R/5*(dot(e)*dot(g) + dot(f)*dot(h))/sqrt(g**2 + h**2)
+          + 4*R/5*(dot(e)*g**2*dot(g) + dot(f)*g*dot(g)*h + dot(e)*g*h*dot(h) + dot(f)*h**2*dot(h))/sqrt(g**2 + h**2)**3
+          - 1/5*dot(x)*(g*dot(g) + h*dot(h))/(g**2 + h**2)
+          - 4/5*dot(x)*(g**3*dot(g) + g*dot(g)*h**2 + g**2*h*dot(h) + h**3*dot(h))/(g**2 + h**2)**2
+  - name: "(3.96)"
     source: "(3.96)"
-    note: printed text (its fraction bars and dots are garbled in the extraction)
+    unreadable: >-
+      its fraction bars and dots are garbled in the extraction: f g^2 dot(g) h and f g h next to
+      dot(e) g dot(g) are odd in the velocities, and the first numerator lacks its bracket
     rate: dot(e)
     equals: >-
       -(16*dot(e)*g**3*dot(g) + f*g**2*dot(g)*h + dot(e)*g**2*h*dot(h) + f*g*h**2*dot(h))/(5*(g**2 + h**2)**2)
@@ -166,9 +188,21 @@ claims:
       + 16*mu/(5*R**2)*(e*g**2 + f*g*h)/(g**2 + h**2)
       + 16/(5*R)*dot(x)*(g**4*dot(g) + g**3*h*dot(h) + g*h**3*dot(h))/sqrt(g**2 + h**2)**5
       + 4/(5*R)*dot(x)*(g**2*dot(g) + g*h*dot(h))/sqrt(g**2 + h**2)**3
-  - name: "(3.97) as printed, fd read as fg"
+    reading:
+      - repair: >-
+          16 and 4 as factors of their brackets, dots restored (dot(f) g^2 dot(g) h, dot(f) g h^2 dot(h),
+          dot(f) g dot(h)), and the term g^2 h^2 dot(g) the x-numerator g (g^2 + h^2)(g dot(g) + h dot(h)) needs
+        equals: >-
+          -16*(dot(e)*g**3*dot(g) + dot(f)*g**2*dot(g)*h + dot(e)*g**2*h*dot(h) + dot(f)*g*h**2*dot(h))/(5*(g**2 + h**2)**2)
+          - 4*(dot(e)*g*dot(g) + dot(f)*g*dot(h))/(5*(g**2 + h**2)) - 4*mu/R**2*e + 4*mu/R**2*h/(e*h - f*g)**3
+          + 16*mu/(5*R**2)*(e*g**2 + f*g*h)/(g**2 + h**2)
+          + 16/(5*R)*dot(x)*(g**4*dot(g) + g**3*h*dot(h) + g**2*h**2*dot(g) + g*h**3*dot(h))/sqrt(g**2 + h**2)**5
+          + 4/(5*R)*dot(x)*(g**2*dot(g) + g*h*dot(h))/sqrt(g**2 + h**2)**3
+  - name: "(3.97)"
     source: "(3.97)"
-    note: "the extraction prints (eh - fd)^3; d is no name of the system, read as fg (the only reading checked)"
+    unreadable: >-
+      garbled like (3.96), and it prints (eh - fd)^3 with a d that is no name of the system (transcribed
+      as fg below); f g dot(g) h^2, f h dot(h) and -4 mu dot(f)/R^2 are odd in the velocities
     rate: dot(f)
     equals: >-
       -(16*dot(e)*g**2*dot(g)*h + f*g*dot(g)*h**2 + dot(e)*g*h**2*dot(h) + f*h**3*dot(h))/(5*(g**2 + h**2)**2)
@@ -176,9 +210,24 @@ claims:
       + 16*mu/(5*R**2)*(e*g*h + f*h**2)/(g**2 + h**2)
       + 16/(5*R)*dot(x)*(g**3*h*dot(h) + g*dot(g)*h**3 + g**2*h**2*dot(h) + h**4*dot(h))/sqrt(g**2 + h**2)**5
       + 4/(5*R)*dot(x)*(g*dot(g)*h + h**2*dot(h))/sqrt(g**2 + h**2)**3
+    reading:
+      - repair: >-
+          as (3.96) with e, g replaced by f, h: 16 and 4 as factors of their brackets, dots restored
+          (dot(f) g dot(g) h^2, dot(f) h^3 dot(h), dot(e) h dot(g)), -4 mu f/R^2 for -4 mu dot(f)/R^2, fd as fg,
+          and g^3 h dot(g) for g^3 h dot(h) in the x-numerator h (g^2 + h^2)(g dot(g) + h dot(h))
+        equals: >-
+          -16*(dot(e)*g**2*dot(g)*h + dot(f)*g*dot(g)*h**2 + dot(e)*g*h**2*dot(h) + dot(f)*h**3*dot(h))/(5*(g**2 + h**2)**2)
+          - 4*(dot(e)*h*dot(g) + dot(f)*h*dot(h))/(5*(g**2 + h**2)) - 4*mu/R**2*f - 4*mu/R**2*g/(e*h - f*g)**3
+          + 16*mu/(5*R**2)*(e*g*h + f*h**2)/(g**2 + h**2)
+          + 16/(5*R)*dot(x)*(g**3*h*dot(g) + g*dot(g)*h**3 + g**2*h**2*dot(h) + h**4*dot(h))/sqrt(g**2 + h**2)**5
+          + 4/(5*R)*dot(x)*(g*dot(g)*h + h**2*dot(h))/sqrt(g**2 + h**2)**3
   - name: "(3.98) as printed, fd read as fg"
     source: "(3.98)"
-    note: "the extraction prints (eh - fd)^3; read as fg (the only reading checked)"
+    trace: ["(3.86)", "(3.71)-(3.87) {g, dot(h)} = 0"]
+    note: >-
+      the extraction prints (eh - fd)^3; read as fg (the only reading checked). The print is garbled too,
+      but the refutation does not rest on it: (3.89) with the thesis's own brackets, its (3.86) included,
+      gives a g'' that differs from the tool's
     rate: dot(g)
     equals: >-
       4*(g**3*dot(g)**2 + 2*g**2*dot(g)*h*dot(h) + g*h**2*dot(h)**2)/(g**2 + h**2)**2
@@ -188,7 +237,10 @@ claims:
       + 4/(5*R**2)*g*dot(x)**2/(g**2 + h**2)
   - name: "(3.99) as printed"
     source: "(3.99)"
-    note: printed text (garbled in the extraction, e.g. '5hh^2')
+    trace: ["(3.87)", "(3.71)-(3.87) {g, dot(h)} = 0"]
+    note: >-
+      printed text (garbled in the extraction, e.g. '5hh^2'); as for (3.98), (3.89) with the thesis's own
+      brackets, its (3.87) included, gives an h'' that differs from the tool's
     rate: dot(h)
     equals: >-
       4*(g**2*dot(g)**2*h + 2*g*dot(g)*h**2*dot(h) + h**3*dot(h)**2)/(g**2 + h**2)**2
@@ -200,11 +252,11 @@ claims:
   - {name: "(3.181) constraint", source: "(3.181)", identity: sigma9, equals: sigma17*sqrt(sigma8)/R, where: distribution}
   - {name: "(3.183)", source: "(3.183)", rate: sigma1,
      equals: 2*sigma3 - 2*4/5*sigma9*sigma2/rho8**2 + 2*4/(5*R)*sigma2*sigma17/rho8}
-  - {name: "(3.184)", trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
+  - {name: "(3.184)", trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
      source: "(3.184)", rate: sigma2,
      equals: 1/5*sigma9 + sigma4 + 4*sigma2*sigma10/rho8**2 + 4/(5*R)*rho8*sigma17}
   - name: "(3.185)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.185)"
     rate: sigma3
     equals: >-
@@ -212,7 +264,7 @@ claims:
       - 4/5*(sigma9**2 + sigma14*sigma2 + 4*mu/R**2*sigma2**2)/rho8**2 + 4/(5*R)*sigma9*sigma17/rho8
       + 4/R*sigma10*sigma2*sigma17/rho8**3 + 4*mu/R**2/sigma5**2
   - name: "(3.186)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.186)"
     rate: sigma4
     equals: >-
@@ -222,22 +274,22 @@ claims:
   - {name: "(3.187)", trace: ["(3.93)", "(3.94)"],
      source: "(3.187)", rate: sigma8, equals: 10*sigma10}
   - name: "(3.188)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.188)"
     rate: sigma10
     equals: >-
       sigma16 - 4*mu/R**2*rho8**2 + 4*mu/R**2/sigma5**2 - 4*G/R*rho8 - 2*4/(5*R)*sigma17*sigma9/rho8
       + 4/5*sigma9**2/rho8**2 + 4/(5*R**2)*sigma17**2 + 4*sigma10**2/rho8**2
-  - {name: "(3.189)", trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
+  - {name: "(3.189)", trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
      source: "(3.189)", rate: sigma17,
      equals: 4*R/5*sigma9*sigma10/rho8**3 - 1/5*(4*mu*sigma2/R + R*sigma14)/rho8 - sigma10*sigma17/rho8**2}
   - {name: "(3.190)", source: "(3.190)", identity: sigma12**2, where: distribution,
      equals: (sigma10*sigma2 - rho8**2*sigma4)**2/(rho8**2*sigma1 - sigma2**2)}
   - {name: "(3.192)", source: "(3.192)", rate: sigma1, equals: 2*sigma3}
-  - {name: "(3.193)", trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
+  - {name: "(3.193)", trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"],
      source: "(3.193)", rate: sigma2, equals: sigma4 + 1/R*rho8*sigma17 + 4*sigma2*sigma10/rho8**2}
   - name: "(3.194)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.194)"
     rate: sigma3
     equals: >-
@@ -246,7 +298,7 @@ claims:
       - rho8**2*sigma3**2 - 4/(5*R)*sigma2**2*sigma4*sigma17/rho8 + 4/5*sigma2*sigma3*sigma4
       + sigma10*(4/(5*R)*sigma2**3*sigma17/rho8**3 - 4/5*sigma2**2*sigma3/rho8**2))
   - name: "(3.195)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.195)"
     note: "the +- is the sign of sigma12, by (3.191)"
     rate: sigma4
@@ -258,14 +310,14 @@ claims:
   - {name: "(3.196)", trace: ["(3.93)", "(3.94)"],
      source: "(3.196)", rate: sigma8, equals: 10*sigma10}
   - name: "(3.197) as printed (product across the line break)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.197)"
     rate: sigma10
     equals: >-
       -4*mu/R**2*rho8**2 - 4*G/R*rho8 + 4*sigma10**2/rho8**2
       + 1/(sigma2**2 - rho8**2*sigma1)*(-4*mu/R**2*sigma10*(-sigma1*sigma10 + 2*sigma2*sigma4) - rho8**2*sigma4**2)
   - name: "(3.197) with a + at the line break"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.197)"
     note: "the bracket of (3.197) is broken over two lines after -4 mu/R^2; this reading adds a + there"
     rate: sigma10
@@ -273,7 +325,7 @@ claims:
       -4*mu/R**2*rho8**2 - 4*G/R*rho8 + 4*sigma10**2/rho8**2
       + 1/(sigma2**2 - rho8**2*sigma1)*(-4*mu/R**2 + sigma10*(-sigma1*sigma10 + 2*sigma2*sigma4) - rho8**2*sigma4**2)
   - name: "(3.198)"
-    trace: ["(3.90) h*dot(f)", "(3.91) dot(f)*g", "(3.92) dot(f)*g", "(3.93)", "(3.94)", "(3.95) as printed", "(3.96) as printed", "(3.97) as printed, fd read as fg", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
+    trace: ["(3.90)", "(3.91)", "(3.92)", "(3.93)", "(3.94)", "(3.95)", "(3.96)", "(3.97)", "(3.98) as printed, fd read as fg", "(3.99) as printed"]
     source: "(3.198)"
     rate: sigma17
     equals: >-
@@ -290,8 +342,9 @@ claims:
   - {name: "(3.210)", trace: ["(3.199) at the fixed points"],
      source: "(3.210)", value: sigma4, at: conveyor_belt, equals: rho8*sigma17/R, tol: 1.0e-6}
   - {name: "(3.211)", source: "(3.211)", value: sigma10, at: conveyor_belt, equals: 0, tol: 1.0e-6}
-  - {name: "(3.212) sigma12 >= 0", source: "(3.212)", note: "sigma12 >= 0 stated as |sigma12| - sigma12 = 0",
-     value: Abs(sigma12) - sigma12, at: conveyor_belt, equals: 0, tol: 1.0e-6}
+  - {name: "(3.212) sigma12 >= 0", source: "(3.212)", value: sigma12, at: conveyor_belt, at_least: 0, tol: 1.0e-6,
+     branch: "dot(x) > 0",
+     note: "on the branch the thesis assumes (3.206)-(3.212), rolling forward; its mirror dot(x) < 0 has sigma12 < 0"}
   - {name: "(3.213)", source: "(3.213)", value: sigma17**2, at: conveyor_belt,
      equals: 4*mu*(sigma1 - 1/(rho8**2*sigma1)), tol: 1.0e-6}
   # §3.13: the rest state and the stability statements about Figures 3.1-3.7

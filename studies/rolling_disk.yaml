@@ -67,15 +67,64 @@ claims:
     source: "(61)-(64)"
     matrix: hamilton_equations
     assume: {m: 1, I: 1, J: 1, R: 1}
+    note: "against the system's own Hamilton equations, q' = dH/dp of the Legendre transform of (16)"
     equals:
       dot(theta): p_theta
       dot(phi): p_phi + p_x**2*cos(phi)/2 - p_y**2*sin(phi)/2
       dot(x): (p_phi + p_x**2*cos(phi)/2 - p_y**2*sin(phi)/2)*(p_x*cos(phi))
       dot(y): (p_phi + p_x**2*cos(phi)/2 - p_y**2*sin(phi)/2)*(-p_y*sin(phi))
+  # (65)-(69): the flow q' = dH/dp of (60) at the momenta p = dS/dq of (50), i.e. (52)-(54)
+  # substituted into (62)-(64); (66) and (68) use the paper's alpha_3 = alpha_1/alpha_2 and
+  # alpha_4 = -alpha_1/alpha_2 of (39), (41); (67) and (69) compare with the flow's own dot(theta).
+  - name: "(65) phi' = alpha_2 on the flow of (60)"
+    source: "(62), (65)"
+    flow: {dot(phi): alpha2}
+    generating: &S50 >-
+      theta*alpha1 + phi*alpha2 + x*alpha3 + y*alpha4 - t*(alpha1**2 + alpha2**2)/2
+      - alpha3**2*sin(phi)/2 - alpha4**2*cos(phi)/2
+    hamiltonian: &H60 (p_theta**2 + (p_phi + p_x**2*cos(phi)/2 - p_y**2*sin(phi)/2)**2)/2
+    constants: [alpha1, alpha2, alpha3, alpha4]
+  - name: "(66) x' = alpha_1 cos(phi) on the flow of (60)"
+    source: "(63), (66)"
+    flow: {dot(x): alpha1*cos(phi)}
+    generating: *S50
+    hamiltonian: *H60
+    constants: [alpha1, alpha2, alpha3, alpha4]
+    relations: {alpha3: alpha1/alpha2}
+  - name: "(67) x' = theta' cos(phi) on the flow of (60)"
+    source: "(61), (66), (67)"
+    flow: {dot(x): dot(theta)*cos(phi)}
+    generating: *S50
+    hamiltonian: *H60
+    constants: [alpha1, alpha2, alpha3, alpha4]
+    relations: {alpha3: alpha1/alpha2}
+  - name: "(68) y' = alpha_1 sin(phi) on the flow of (60)"
+    source: "(64), (68)"
+    flow: {dot(y): alpha1*sin(phi)}
+    generating: *S50
+    hamiltonian: *H60
+    constants: [alpha1, alpha2, alpha3, alpha4]
+    relations: {alpha4: -alpha1/alpha2}
+  - name: "(69) y' = theta' sin(phi) on the flow of (60)"
+    source: "(61), (68), (69)"
+    flow: {dot(y): dot(theta)*sin(phi)}
+    generating: *S50
+    hamiltonian: *H60
+    constants: [alpha1, alpha2, alpha3, alpha4]
+    relations: {alpha4: -alpha1/alpha2}
   - name: "(74)-(77) momentum equations"
     source: "(74)-(77)"
     matrix: hamilton_equations
     assume: {m: 1, I: 1, J: 1, R: 1}
+    note: "against the system's own Hamilton equations p' = -dH/dq + A^T lambda"
+    equals: {dot(p_theta): -lambda_roll_x*cos(phi) - lambda_roll_y*sin(phi), dot(p_phi): 0,
+             dot(p_x): lambda_roll_x, dot(p_y): lambda_roll_y}
+  - name: "(74)-(77) from (60) by (70)-(73)"
+    source: "(70)-(77)"
+    matrix: hamilton_equations
+    hamiltonian: *H60
+    assume: {m: 1, I: 1, J: 1, R: 1}
+    note: "the paper derives (74)-(77) from its H (60) with (70)-(73): p' = -dH/dq + lambda df/d(dot(q))"
     equals: {dot(p_theta): -lambda_roll_x*cos(phi) - lambda_roll_y*sin(phi), dot(p_phi): 0,
              dot(p_x): lambda_roll_x, dot(p_y): lambda_roll_y}
 # Relative equilibria (nhstudy.equilibria): every motion of the upright disk is a steady rolling

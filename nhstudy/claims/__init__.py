@@ -27,6 +27,11 @@ Pipeline interface:
 Study-level ``definitions`` (a mapping name -> expression, e.g. ``rho8: sqrt(g**2 + h**2)``) and
 the system's ``invariants`` may be used in any claim expression; both are substituted by their
 expressions before comparing.
+
+Every claim may carry ``reading:`` (candidate repairs of what the paper printed) and
+``unreadable:`` (the printed form is garbled text, not the paper's): nhstudy.claims.reading. A
+claim about a family may name its ``branch:``: nhstudy.claims.branches; its record then has a
+verdict per branch.
 """
 from __future__ import annotations
 
@@ -36,16 +41,26 @@ from pathlib import Path
 
 from ..errors import Document, InputError, Problems, did_you_mean
 from ..expr import ExprError, parse, sym
-from . import (bracket, hamilton_jacobi, identity, integral, matrix, rate, solution, spectrum, stability, trajectory,
-               value)
+from . import (bracket, branches, flow, hamilton_jacobi, identity, integral, matrix, rate, reading, solution,
+               spectrum, stability, trajectory, value)
 from .env import Env
 from .spec import COMMON_KEYS, Checker, Names, parse_definitions
 
 __all__ = ["KINDS", "register_kind", "validate", "run", "claims_failed", "parse_claims", "check_claims",
-           "check_model"]
+           "check_model", "ParsedClaim"]
 
 KINDS = {m.KEY: m for m in (rate, integral, matrix, bracket, value, stability, solution, hamilton_jacobi,
-                             identity, trajectory, spectrum)}
+                             identity, trajectory, spectrum, flow)}
+
+
+class ParsedClaim(tuple):
+    """A validated claim: unpacks as (item, kind module, spec, assume); ``readings`` and
+    ``unreadable`` (nhstudy.claims.reading) are attributes."""
+
+    def __new__(cls, item, kind, spec, assume, readings=(), unreadable=None):
+        self = super().__new__(cls, (item, kind, spec, assume))
+        self.readings, self.unreadable = tuple(readings), unreadable
+        return self
 
 
 def register_kind(module):
@@ -134,7 +149,8 @@ def parse_claims(raw, P, container, key, model=None, definitions=None):
         assume = _assume(ck, names)
         spec = kind.parse(ck)
         if spec is not None:
-            out.append((item, kind, spec, assume))
+            readings, unreadable = reading.parse_readings(ck, kind, spec)
+            out.append(ParsedClaim(item, kind, spec, assume, readings, unreadable))
     names_seen = {it.get("name") for it in raw if isinstance(it, dict)}
     for i, item in enumerate(raw):
         if isinstance(item, dict) and isinstance(item.get("trace"), list):
@@ -179,15 +195,55 @@ def validate(raw, problems, container, key="claims", model=None):
     parse_claims(raw, problems, container, key, model=model)
 
 
+def _check(kind, spec, env, assume) -> dict:
+    try:
+        return kind.check(spec, env, assume)
+    except Exception as exc:   # a claim that cannot be checked is undetermined, never a crash
+        return {"verdict": "undetermined", "measured": None,
+                "detail": f"the check could not be completed: {type(exc).__name__}: {exc}"}
+
+
+def _per_branch(kind, spec, env, assume, rec):
+    """The claim on each branch of its family (nhstudy.claims.branches); ``rec`` is the claim's own
+    record, which a named branch is decided by."""
+    key = getattr(kind, "EQUILIBRIUM", None)
+    if key is None or not isinstance(spec, dict) or "branch" not in spec:
+        return rec
+    named = spec.get("branch")
+    parts = branches.parts(named, env.equilibria.get(spec.get(key)))
+    if not parts:
+        return rec
+    out = []
+    for b in parts:
+        pts, _ = value.points_of(env, spec.get(key), None, b)
+        if b is not named and not pts:
+            continue                         # an empty rest of the family is no branch
+        sub = rec if b is named else _check(kind, {**spec, "branch": b}, env, assume)
+        out.append({"branch": b.label, "verdict": sub.get("verdict"), "measured": sub.get("measured"),
+                    "samples": sub.get("samples"), "detail": sub.get("detail", "")})
+    rec = dict(rec)
+    rec["branches"] = out
+    differ = len({b["verdict"] for b in out}) > 1
+    if named is not None or differ:
+        rec["detail"] = rec.get("detail", "") + "; per branch: " + "; ".join(
+            f"{b['branch']}: {b['verdict']}" for b in out)
+    return rec
+
+
 def check_claims(parsed, env, log=lambda m: None) -> list:
     records = []
-    for item, kind, spec, assume in parsed:
+    for entry in parsed:
+        item, kind, spec, assume = entry
+        readings = getattr(entry, "readings", ())
+        unreadable = getattr(entry, "unreadable", None)
         t0 = time.perf_counter()
-        try:
-            rec = kind.check(spec, env, assume)
-        except Exception as exc:   # a claim that cannot be checked is undetermined, never a crash
-            rec = {"verdict": "undetermined", "measured": None,
-                   "detail": f"the check could not be completed: {type(exc).__name__}: {exc}"}
+        if unreadable is not None:
+            rec = {"verdict": "undetermined", "measured": None, "detail": ""}
+        else:
+            rec = _per_branch(kind, spec, env, assume, _check(kind, spec, env, assume))
+        if readings and (unreadable is not None or rec.get("verdict") != "confirmed"):
+            results = [_per_branch(kind, r.spec, env, assume, _check(kind, r.spec, env, assume)) for r in readings]
+            rec = reading.decide(rec, readings, results, unreadable)
         must = bool(item.get("must_hold", False))
         out = {"name": item["name"], "kind": kind.KEY, "verdict": rec.pop("verdict"),
                "measured": rec.pop("measured", None), "detail": rec.pop("detail", ""),
@@ -199,18 +255,30 @@ def check_claims(parsed, env, log=lambda m: None) -> list:
             out["assume"] = {k.name: str(v) for k, v in assume.items()}
         rec.pop("wrong_entries", None)
         out.update(rec)
+        out.setdefault("typo", False)
         out["failed"] = bool(must) and out["verdict"] != "confirmed"
         out["seconds"] = round(time.perf_counter() - t0, 3)
-        log(f"claim {out['name']}: {out['verdict']}")
+        log(f"claim {out['name']}: {out.get('verdict_text') or out['verdict']}")
         records.append(out)
     _traces(parsed, records)
     return records
 
 
+def _step(name, r) -> str:
+    if r.get("typo"):
+        return f"{name}: refuted as printed, confirmed with the repair '{r['reading']['repair']}'"
+    if r.get("unreadable"):
+        return f"{name}: unreadable as printed, its reading {r.get('reading', {}).get('verdict', 'undetermined')}"
+    d = r.get("difference")
+    return f"{name}: {r['verdict']}" + (f" (difference {d})" if r["verdict"] == "refuted" and
+                                         isinstance(d, str) and len(d) < 200 else "")
+
+
 def _traces(parsed, records):
     """For a claim with ``trace: [other claims]`` (the results it is derived from, in order), say
     which of them the tool confirms and where the first refuted one is: the first appearance of
-    the difference, as far as the tool can trace it."""
+    the difference, as far as the tool can trace it. A step refuted as printed but confirmed with a
+    repair (a typo), or unreadable as printed, counts by its reading."""
     by_name = {r["name"]: r for r in records}
     for (item, _, _, _), rec in zip(parsed, records):
         names = item.get("trace") or []
@@ -221,12 +289,13 @@ def _traces(parsed, records):
             r = by_name.get(n)
             if r is None:
                 continue
-            d = r.get("difference")
-            parts.append(f"{n}: {r['verdict']}" + (f" (difference {d})" if r["verdict"] == "refuted" and
-                                                   isinstance(d, str) and len(d) < 200 else ""))
-            if first is None and r["verdict"] == "refuted":
+            parts.append(_step(n, r))
+            if first is None and reading.effective_verdict(r) == "refuted":
                 first = n
-        rec["trace"] = [{"name": n, "verdict": by_name[n]["verdict"]} for n in names if n in by_name]
+        rec["trace"] = [{"name": n, "verdict": by_name[n]["verdict"],
+                         **({"typo": True} if by_name[n].get("typo") else {}),
+                         **({"unreadable": True} if by_name[n].get("unreadable") else {})}
+                        for n in names if n in by_name]
         rec["detail"] += "; traced through " + "; ".join(parts)
         if rec["verdict"] == "refuted":
             rec["detail"] += (f"; the first refuted step is {first}" if first else

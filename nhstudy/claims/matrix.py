@@ -15,6 +15,9 @@ all coordinates do):
 Momenta are named ``p_<coordinate>`` (nhstudy.derive.hamiltonian.momentum_symbols); multipliers
 ``lambda_<constraint>``. ``equations_of_motion`` is the right side f + A^T lambda of
 M u' = f + A^T lambda; ``hamilton_equations`` are q' = dH/dp and p' = -dH/dq + Q + A^T lambda.
+With ``hamiltonian: H(q, p)`` (a paper's H) they are the tool's differentiation of that H instead
+(Q at q' = dH/dp), and the detail says whether the claim also holds with the system's own H: an
+equation can be true of the system and still not follow from the paper's H.
 The comparison is an identity (over all states and parameter values), not only on the distribution.
 """
 from __future__ import annotations
@@ -29,7 +32,7 @@ from .spec import momentum_name, multiplier_name
 __all__ = ["KEY", "FIELDS", "TARGETS", "parse", "check"]
 
 KEY = "matrix"
-FIELDS = ("equals", "tol", "keep_holonomic")
+FIELDS = ("equals", "tol", "keep_holonomic", "hamiltonian")
 
 MATRICES = ("mass_matrix", "coriolis", "constraint_matrix", "mdot_minus_2c")
 VECTORS = ("gravity", "inputs", "forcing", "forces", "momenta", "accelerations", "equations_of_motion")
@@ -48,6 +51,15 @@ def parse(ck):
     target = ck.choice(KEY, TARGETS)
     tol = ck.number("tol", positive=True)
     keep = ck.flag("keep_holonomic")
+    H = None
+    if "hamiltonian" in ck.item:
+        if target != "hamilton_equations":
+            ck.add("hamiltonian", f"a hamiltonian of the claim's own is used by hamilton_equations only; found it "
+                                  f"with {target!r}")
+            return None
+        H = ck.expr("hamiltonian", extra={momentum_name(c) for c in (ck.names.coordinates if ck.names else ())})
+        if H is None:
+            return None
     if target is None:
         return None
     if "equals" not in ck.item:
@@ -102,7 +114,7 @@ def parse(ck):
             e = one(v, f"{where}.{k}", raw, k)
             if e is not None:
                 out[k] = e
-        return {"target": target, "keep": keep, "tol": tol, "shape": "mapping", "value": out} if out else None
+        return {"target": target, "keep": keep, "tol": tol, "shape": "mapping", "value": out, "H": H} if out else None
     if isinstance(raw, list) and target != "hamilton_equations":
         if keys is not None and len(raw) != len(keys):
             ck.add("equals", f"{target} has {len(keys)} entries ({', '.join(keys)}); found {len(raw)}")
@@ -115,8 +127,27 @@ def parse(ck):
     return None
 
 
-def actual(target, env, keep):
-    """{entry key: expression} (vectors), a Matrix, or a scalar: the tool's own value."""
+def hamilton_equations_of(H, env, keep):
+    """{"dot(q)": dH/dp, "dot(p_q)": -dH/dq + Q + A^T lambda} of a given H(q, p) (a paper's), with
+    the system's forces Q taken at the velocities q' = dH/dp."""
+    eq = env.equations("hamiltonian", keep)
+    ps = momentum_symbols(eq.q)
+    qdot = [sp.diff(H, p) for p in ps]
+    to_flow = dict(zip(eq.u, qdot))
+    forces = [sp.sympify(f).xreplace(to_flow) for f in eq.forces]
+    lam = sp.Matrix([sym(multiplier_name(c)) for c in eq.constraint_names]) if eq.m else None
+    cforce = list(eq.constraint_matrix.T * lam) if eq.m else [0] * eq.n
+    out = {f"dot({qi.name})": v for qi, v in zip(eq.q, qdot)}
+    for i, (qi, p) in enumerate(zip(eq.q, ps)):
+        out[f"dot({p.name})"] = -sp.diff(H, qi) + forces[i] + cforce[i]
+    return out
+
+
+def actual(target, env, keep, H=None):
+    """{entry key: expression} (vectors), a Matrix, or a scalar: the tool's own value (with ``H``,
+    hamilton_equations of that H)."""
+    if H is not None and target == "hamilton_equations":
+        return hamilton_equations_of(H, env, keep)
     from ..derive import calculate_accelerations, calculate_multipliers
     if target in ("coriolis", "gravity", "inputs", "mdot_minus_2c"):
         eq = env.equations("manipulator", keep)
@@ -179,7 +210,11 @@ def _potential(env, keep):
 
 def check(spec, env, assume):
     target, keep = spec["target"], spec["keep"]
-    act = actual(target, env, keep)
+    H = spec.get("H")
+    if H is not None:
+        H = env.expand(H, assume, eliminate=not keep)
+        own = check({**spec, "H": None}, env, assume)
+    act = actual(target, env, keep, H)
     sub = (lambda e: env.expand(e, assume, eliminate=not keep))
     asub = (lambda e: sp.sympify(e).xreplace(assume) if assume else sp.sympify(e))
     shape, val = spec["shape"], spec["value"]
@@ -211,5 +246,11 @@ def check(spec, env, assume):
         rec["wrong_entries"] = wrong     # entry keys; check_claims leaves them out of the record
     else:
         rec.pop("wrong_entries", None)
+    if H is not None:
+        rec["detail"] = (f"{target} of the claim's hamiltonian, differentiated by the tool: " + rec["detail"]
+                         + f"; with the system's own H{' (unreduced)' if keep else ''} the claim is "
+                           f"{own['verdict']}")
+        rec["with_system_hamiltonian"] = own["verdict"]
+        return rec
     rec["detail"] = f"{target} of the tool's {'unreduced ' if keep else ''}derivation: " + rec["detail"]
     return rec

@@ -20,7 +20,7 @@ __all__ = ["Names", "Checker", "COMMON_KEYS", "IDENT_RE", "definitions_of", "par
            "momentum_name", "multiplier_name"]
 
 IDENT_RE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
-COMMON_KEYS = ("name", "source", "note", "must_hold", "assume", "trace")
+COMMON_KEYS = ("name", "source", "note", "must_hold", "assume", "trace", "reading", "unreadable")
 
 
 def momentum_name(coordinate: str) -> str:

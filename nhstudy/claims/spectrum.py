@@ -5,6 +5,8 @@
     equals: [-14.0783896927982, -0.32286642900409, [-0.77534188219585, 4.46486771378823],
              [-0.77534188219585, -4.46486771378823]]      numbers, or [re, im] pairs
     tol: 1.0e-8                   absolute, per eigenvalue (default 1e-8 max(1, |lambda|))
+    branch: "dot(x) > 0"          optional: the point of this branch at that value (default: the
+                                  continuation branch the family starts on; nhstudy.claims.branches)
 
 The claimed eigenvalues are matched one to one with the tool's (least total distance); the figure
 is the largest |claimed - tool| over the matched pairs. A literature spectrum often leaves out the
@@ -22,7 +24,8 @@ from .value import no_record, parse_at
 __all__ = ["KEY", "FIELDS", "parse", "check"]
 
 KEY = "eigenvalues"
-FIELDS = ("at", "equals", "tol")
+FIELDS = ("at", "equals", "tol", "branch")
+EQUILIBRIUM = "equilibrium"
 GRID_RTOL = 1e-9
 
 
@@ -31,6 +34,7 @@ def _number(v):
 
 
 def parse(ck):
+    from .branches import parse_branch
     at_eq = parse_at(ck, KEY)
     raw = ck.item.get("equals")
     vals = []
@@ -50,16 +54,23 @@ def parse(ck):
         ck.add("at", f"found {at!r}; expected the family value (a number)")
         return None
     tol = ck.number("tol", positive=True)
-    if at_eq is None:
+    branch = parse_branch(ck)
+    if at_eq is None or ("branch" in ck.item and branch is None):
         return None
-    return {"equilibrium": at_eq, "at": None if at is None else float(at), "equals": vals, "tol": tol}
+    return {"equilibrium": at_eq, "at": None if at is None else float(at), "equals": vals, "tol": tol,
+            "branch": branch}
 
 
 def _point(env, spec):
     rec = env.equilibria.get(spec["equilibrium"])
     if rec is None:
         return None, no_record({"at": spec["equilibrium"]})
-    pts = [p for p in rec.get("points", []) if p.get("branch", 0) == 0]
+    branch = spec.get("branch")
+    if branch is None:
+        pts = [p for p in rec.get("points", []) if p.get("branch", 0) == 0]
+    else:
+        pts = [p for p in rec.get("points", []) if p.get("status") == "ok" and isinstance(p.get("state"), dict)
+               and branch.selects(env, p)]
     v = spec["at"]
     if v is None:
         if len(pts) != 1:

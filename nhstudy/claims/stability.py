@@ -6,6 +6,7 @@ unstable, read from the reduced eigenvalues the equilibria stage recorded.
                                  beyond the equilibria stage's tolerance) | unstable
     for: all                     all (default) | most (more than half the points) | any
     range: [0.3, 0.75]           optional, on the family parameter
+    branch: "dot(x) > 0"         optional: only the points of this branch (nhstudy.claims.branches)
 
 Points whose stability the tool could not decide count against ``all`` and ``most`` as
 undetermined, never as agreement.
@@ -17,11 +18,13 @@ from .value import no_record, parse_at, parse_range, points_of
 __all__ = ["KEY", "FIELDS", "parse", "check"]
 
 KEY = "stability"
-FIELDS = ("equals", "for", "range")
+FIELDS = ("equals", "for", "range", "branch")
+EQUILIBRIUM = "at"
 CLAIMS = {"stable": "spectrally_stable", "spectrally_stable": "spectrally_stable", "unstable": "unstable"}
 
 
 def parse(ck):
+    from .branches import parse_branch
     at = parse_at(ck, KEY)
     if "equals" not in ck.item:
         ck.P.add(ck.where, "required key 'equals' is missing (stable or unstable)", ck.item)
@@ -30,17 +33,21 @@ def parse(ck):
         want = ck.choice("equals", tuple(CLAIMS))
     q = ck.choice("for", ("all", "most", "any"), "all")
     rng = parse_range(ck)
-    if at is None or want is None or q is None:
+    branch = parse_branch(ck)
+    if at is None or want is None or q is None or ("branch" in ck.item and branch is None):
         return None
-    return {"at": at, "equals": CLAIMS[want], "for": q, "range": rng}
+    return {"at": at, "equals": CLAIMS[want], "for": q, "range": rng, "branch": branch}
 
 
 def check(spec, env, assume):
-    pts, missing = points_of(env, spec["at"], spec["range"])
+    branch = spec.get("branch")
+    pts, missing = points_of(env, spec["at"], spec["range"], branch)
     if pts is None:
         return no_record(spec)
+    on = f" on the branch {branch.label}" if branch is not None else ""
     if not pts:
-        return {"verdict": "undetermined", "measured": None, "detail": f"'{spec['at']}' has no point with a solution"}
+        return {"verdict": "undetermined", "measured": None,
+                "detail": f"'{spec['at']}' has no point with a solution{on}"}
     want = spec["equals"]
     other = "unstable" if want == "spectrally_stable" else "spectrally_stable"
     agree = [p for p in pts if p.get("stability") == want]
@@ -55,7 +62,7 @@ def check(spec, env, assume):
     else:
         verdict = "confirmed" if agree else "refuted" if not unknown else "undetermined"
     fam = [p.get("family") for p in against if p.get("family") is not None]
-    detail = (f"{len(agree)} of {len(pts)} point(s) of '{spec['at']}' are {want}, {len(against)} {other}, "
+    detail = (f"{len(agree)} of {len(pts)} point(s) of '{spec['at']}'{on} are {want}, {len(against)} {other}, "
               f"{unknown} undetermined" + (f"; {missing} point(s) without a solution" if missing else ""))
     if fam:
         detail += f"; {other} at family values {min(fam):.4g} to {max(fam):.4g}"

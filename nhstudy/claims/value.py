@@ -8,8 +8,14 @@
     change: to_stable            optional: at the located stability changes of the family instead
                                  (to_stable | to_unstable | any, in increasing family value; with
                                  range, the changes located inside it), e.g. a bicycle's weave speed
+    branch: "dot(x) > 0"         optional: only the points of this branch of the family
+                                 (nhstudy.claims.branches); the record also has a verdict per branch
+    at_least: 0                  instead of equals: an inequality, value >= at_least - tol (or
+    at_most: 1                   value <= at_most + tol); a number or an expression at the point
 
-For a family every point found is checked; the measured figure is the largest |value - equals|.
+For a family every point found is checked; the measured figure is the largest |value - equals|
+(for a bound, the largest violation, 0 when it holds). The record gives the range of the value
+over the points.
 """
 from __future__ import annotations
 
@@ -18,10 +24,12 @@ import sympy as sp
 
 from ..expr import sym
 
-__all__ = ["KEY", "FIELDS", "parse", "check", "points_of", "no_record", "parse_at", "parse_range"]
+__all__ = ["KEY", "FIELDS", "parse", "check", "points_of", "no_record", "parse_at", "parse_range", "EQUILIBRIUM"]
 
 KEY = "value"
-FIELDS = ("at", "equals", "tol", "range", "change")
+FIELDS = ("at", "equals", "at_least", "at_most", "tol", "range", "change", "branch")
+EQUILIBRIUM = "at"          # the spec key naming the equilibrium (per-branch verdicts, nhstudy.claims.branches)
+BOUNDS = ("equals", "at_least", "at_most")
 CHANGES = {"to_stable": "spectrally_stable", "to_unstable": "unstable", "any": None}
 
 
@@ -54,18 +62,29 @@ def parse_range(ck):
 
 
 def parse(ck):
+    from .branches import parse_branch
     f = ck.expr(KEY)
     at = parse_at(ck)
-    rhs = ck.expr("equals")
+    given = [k for k in BOUNDS if k in ck.item]
+    if len(given) != 1:
+        ck.P.add(ck.where, (f"found {' and '.join(given)}; give one of them" if given else
+                            "required key 'equals' is missing") + " (equals: the value; or at_least / at_most: "
+                                                                    "a bound)", ck.item)
+        bound, rhs = None, None
+    else:
+        bound = given[0]
+        rhs = ck.expr(bound)
     tol = ck.number("tol", positive=True)
     rng = parse_range(ck)
     change = ck.choice("change", tuple(CHANGES))
-    if f is None or at is None or rhs is None:
+    branch = parse_branch(ck)
+    if f is None or at is None or rhs is None or ("branch" in ck.item and branch is None):
         return None
-    return {"f": f, "at": at, "equals": rhs, "tol": tol, "range": rng, "change": change}
+    return {"f": f, "at": at, "equals": rhs, "bound": bound, "tol": tol, "range": rng, "change": change,
+            "branch": branch}
 
 
-def changes_of(env, name, kind, rng=None):
+def changes_of(env, name, kind, rng=None, branch=None):
     """(the located stability changes of an equilibrium record as points, the number not located)."""
     rec = env.equilibria.get(name)
     if rec is None:
@@ -75,11 +94,14 @@ def changes_of(env, name, kind, rng=None):
     if rng is not None:
         found = [c for c in found if c.get("at") is None or rng[0] <= c["at"] <= rng[1]]
     good = [{"family": c["at"], "state": c["state"], "status": "ok"} for c in found if c.get("status") == "ok"]
+    if branch is not None:
+        good = [p for p in good if branch.selects(env, p)]
     return good, len(found) - len(good)
 
 
-def points_of(env, name, rng=None):
-    """(points with a state, number without one) of an equilibrium record, within a family range."""
+def points_of(env, name, rng=None, branch=None):
+    """(points with a state, number without one) of an equilibrium record, within a family range
+    and a branch (nhstudy.claims.branches: a sign condition or a continuation branch)."""
     rec = env.equilibria.get(name)
     if rec is None:
         return None, 0
@@ -87,7 +109,13 @@ def points_of(env, name, rng=None):
     if rng is not None:
         pts = [p for p in pts if p.get("family") is not None and rng[0] <= float(p["family"]) <= rng[1]]
     good = [p for p in pts if isinstance(p.get("state"), dict) and p["state"] and p.get("status", "ok") == "ok"]
-    return good, len(pts) - len(good)
+    bad = [p for p in pts if not any(p is g for g in good)]
+    if branch is not None:
+        from .branches import Continuation
+        good = [p for p in good if branch.selects(env, p)]
+        # a point without a solution has no state to test a sign on; a continuation branch has its number
+        bad = [p for p in bad if isinstance(branch, Continuation) and branch.selects(env, p)]
+    return good, len(bad)
 
 
 def no_record(spec) -> dict:
@@ -108,20 +136,22 @@ def _value(env, expr, state):
 
 def check(spec, env, assume):
     change = spec.get("change")
+    branch = spec.get("branch")
     if change is not None:
-        pts, missing = changes_of(env, spec["at"], change, spec["range"])
+        pts, missing = changes_of(env, spec["at"], change, spec["range"], branch)
     else:
-        pts, missing = points_of(env, spec["at"], spec["range"])
+        pts, missing = points_of(env, spec["at"], spec["range"], branch)
     if pts is None:
         return no_record(spec)
     if not pts:
-        where = " in the range" if spec["range"] else ""
+        where = (" in the range" if spec["range"] else "") + (f" on the branch {branch.label}" if branch else "")
         if change is not None:
             return {"verdict": "undetermined", "measured": None,
                     "detail": f"'{spec['at']}' has no located stability change ({change}){where}"
                               + (f"; {missing} change(s) could not be located" if missing else "")}
         return {"verdict": "undetermined", "measured": None,
                 "detail": f"'{spec['at']}' has no point with a solution{where} ({missing} point(s) without one)"}
+    bound = spec.get("bound", "equals")
     f, c = env.expand(spec["f"], assume), env.expand(spec["equals"], assume)
     errs, vals, want, fam = [], [], [], []
     for p in pts:
@@ -129,7 +159,7 @@ def check(spec, env, assume):
         vals.append(v)
         want.append(w)
         fam.append(p.get("family"))
-        errs.append(abs(v - w))
+        errs.append(abs(v - w) if bound == "equals" else max(w - v, 0.0) if bound == "at_least" else max(v - w, 0.0))
     errs = np.array(errs)
     finite = np.isfinite(errs)
     if not finite.any():
@@ -145,11 +175,20 @@ def check(spec, env, assume):
     if change is not None:
         where = (f"the located stability change ({change}) at family value {fam[0]:.12g}" if len(pts) == 1 else
                  f"{len(pts)} located stability changes ({change})")
+    if branch is not None:
+        where += f" on the branch {branch.label}"
+    real = [v for v in vals if np.isfinite(v)]
+    span = [min(real), max(real)] if real else None
+    what = {"equals": "largest |value - claimed|", "at_least": "largest shortfall below the bound",
+            "at_most": "largest excess over the bound"}[bound]
     rec = {"verdict": verdict, "method": "numeric", "measured": measured, "tol": tol, "samples": len(pts),
-           "value": vals[0] if len(pts) == 1 else None,
-           "detail": (f"at {where} of '{spec['at']}': largest |value - claimed| = {measured:.3g} "
+           "value": vals[0] if len(pts) == 1 else None, "value_range": span,
+           "detail": (f"at {where} of '{spec['at']}': {what} = {measured:.3g} "
                       f"(tolerance {tol:g}); at the worst point the tool has {vals[worst]:.10g}, the claim "
-                      f"{want[worst]:.10g}" + (f", family value {fam[worst]:.6g}" if fam[worst] is not None else "")
+                      f"{'' if bound == 'equals' else 'bound '}{want[worst]:.10g}"
+                      + (f", family value {fam[worst]:.6g}" if fam[worst] is not None else "")
+                      + (f"; over the points the value runs from {span[0]:.4g} to {span[1]:.4g}"
+                         if span and len(pts) > 1 else "")
                       + (f"; {missing} point(s) without a solution skipped" if missing else ""))}
     if verdict == "refuted":
         rec["difference"] = f"{vals[worst] - want[worst]:.10g}"

@@ -17,6 +17,7 @@ BADGE_CLASS = {
     "no_solution": "bad",
     "undetermined": "neutral", "changed": "neutral", "added": "neutral", "removed": "neutral",
     "not_applicable": "neutral", "skipped": "neutral", "unchanged": "neutral",
+    "typo": "info", "unreadable": "neutral",
 }
 
 _HUMAN = {

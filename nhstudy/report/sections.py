@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..verdicts import claim_counts
 from .figures import FigureMissing, inline_svg, load_figure
 from .fmt import human, is_number
 from .svgplot import STABILITY_COLORS, Chart
@@ -131,8 +132,7 @@ def section_summary(ctx: Context) -> dict:
     checks = [c for c in _list(r.get("checks")) if isinstance(c, dict)]
     failed = [c for c in checks if c.get("passed") is False]
     claims = [c for c in _list(r.get("claims")) if isinstance(c, dict)]
-    counts = {v: sum(1 for c in claims if c.get("verdict") == v)
-              for v in ("confirmed", "refuted", "undetermined")}
+    counts = claim_counts(claims)
     broken = [c for c in claims if c.get("must_hold") and c.get("verdict") != "confirmed"]
     comparison = _dict(r.get("comparison"))
     passed = r.get("passed")
@@ -146,8 +146,12 @@ def section_summary(ctx: Context) -> dict:
                                                   f"{c.get('verdict')}", "href": "#claims"})
     for c in claims:
         if c.get("verdict") == "refuted" and c not in broken:
-            findings.append({"kind": "refuted", "text": f"claim “{c.get('name')}” is refuted",
-                             "href": "#claims"})
+            if c.get("typo"):
+                findings.append({"kind": "typo", "text": f"claim “{c.get('name')}” is refuted as printed, "
+                                                         f"confirmed with a small repair", "href": "#claims"})
+            else:
+                findings.append({"kind": "refuted", "text": f"claim “{c.get('name')}” is refuted",
+                                 "href": "#claims"})
     if comparison.get("regressed"):
         findings.append({"kind": "failed", "text": "regression against the baseline",
                          "href": "#comparison"})
@@ -657,6 +661,25 @@ def _stability_chart(points, family_name: str, tolerance=None) -> str:
     return svg.replace("</svg>", "".join(rects) + "</svg>")
 
 
+def _claim_reading(c) -> dict | None:
+    r = _dict(c.get("reading"))
+    if not r:
+        return None
+    diff = r.get("difference")
+    return {"repair": str(r.get("repair") or ""), "edit": str(r.get("edit") or ""),
+            "verdict": r.get("verdict") or "undetermined", "detail": str(r.get("detail") or ""),
+            "difference": formula(diff) if isinstance(diff, str) and diff else None}
+
+
+def _claim_branches(c) -> list:
+    out = []
+    for b in _list(c.get("branches")):
+        if isinstance(b, dict):
+            out.append({"branch": str(b.get("branch") or ""), "verdict": b.get("verdict") or "undetermined",
+                        "samples": b.get("samples"), "detail": str(b.get("detail") or "")})
+    return out
+
+
 def section_claims(ctx: Context) -> dict | None:
     claims = [c for c in _list(ctx.results.get("claims")) if isinstance(c, dict)]
     if not claims:
@@ -664,18 +687,26 @@ def section_claims(ctx: Context) -> dict | None:
     rows = []
     for c in claims:
         diff = c.get("difference")
+        branches = _claim_branches(c)
         rows.append({"name": c.get("name") or "", "id": ctx.uid("claim", c.get("name")),
                      "kind": c.get("kind") or "", "source": c.get("source") or "",
                      "verdict": c.get("verdict") or "undetermined", "measured": c.get("measured"),
                      "detail": c.get("detail") or "", "must_hold": bool(c.get("must_hold")),
                      "difference": formula(diff) if isinstance(diff, str) and diff else None,
                      "note": str(c.get("note") or ""),
-                     "assume": ", ".join(f"{k} = {v}" for k, v in _dict(c.get("assume")).items())})
-    # explained below the table: every claim that is not confirmed
-    refuted = [r for r in rows if r["verdict"] in ("refuted", "undetermined")]
-    counts = {v: sum(1 for r in rows if r["verdict"] == v) for v in ("confirmed", "refuted", "undetermined")}
-    return {"rows": rows, "refuted": refuted, "counts": counts,
-            "figures": ctx.take_figures("claims")}
+                     "assume": ", ".join(f"{k} = {v}" for k, v in _dict(c.get("assume")).items()),
+                     "typo": bool(c.get("typo")) and c.get("verdict") == "refuted",
+                     "unreadable": str(c.get("unreadable") or ""),
+                     "reading": _claim_reading(c),
+                     "branches": branches if len({b["verdict"] for b in branches}) > 1 else []})
+    # explained below the table: every claim that is not confirmed, typos and unreadable prints apart
+    typos = [r for r in rows if r["typo"]]
+    unreadable = [r for r in rows if r["unreadable"]]
+    refuted = [r for r in rows if r["verdict"] in ("refuted", "undetermined") and not r["typo"] and not r["unreadable"]]
+    split = [r for r in rows if r["branches"] and r["verdict"] == "confirmed"]
+    counts = claim_counts(claims)
+    return {"rows": rows, "refuted": refuted, "typos": typos, "unreadable": unreadable, "split": split,
+            "counts": counts, "figures": ctx.take_figures("claims")}
 
 
 def section_checks(ctx: Context) -> dict | None:
