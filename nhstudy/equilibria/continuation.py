@@ -191,7 +191,10 @@ def _arc_to(eqs, z, v, target, t, tol, max_steps=400):
             v_fold, z_fold, w_on, t_on = _locate_fold(eqs, w, t, w_new, t_new, ds, tol, forward)
             return "fold", v_fold, z_fold, w_on, t_on
         w, t = w_new, t_new
-        ds = min(ds * 1.5, 4 * abs(target - w[-1]) + ds_min)
+        # the step is capped so as not to overshoot the target by much: measured along the arc, which
+        # near a fold moves in v only at the rate |t_v| (a cap of the distance in v alone left the arc
+        # crawling towards a fold just short of the target until it gave up)
+        ds = min(ds * 1.5, 4 * abs(target - w[-1]) / max(abs(t[-1]), 1e-3) + ds_min)
     return _end_by_bisection(eqs, z, v, w, target, tol)
 
 
@@ -267,7 +270,10 @@ def _returning_branch(eqs, values, w, t, tol, max_steps=2000):
                 break
             continue
         w_new = np.append(sol.z, sol.v)
-        crossed = [g for g in grid if (g - w[-1]) * (g - w_new[-1]) < 0]
+        # the grid values this step crossed, in the order the branch passes them (records of a
+        # branch are in arc order, which eigenvalue matching and the figures follow)
+        crossed = sorted((g for g in grid if (g - w[-1]) * (g - w_new[-1]) < 0),
+                         key=lambda g: (g - w[-1]) * np.sign(w_new[-1] - w[-1]))
         for g in crossed:
             fixed = solve_point(eqs, _interp(w, w_new, g), g, tol)
             if fixed.ok:

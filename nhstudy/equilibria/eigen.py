@@ -83,22 +83,38 @@ def classify(lam, diag, tol: float, residual: float, residual_tol: float):
     return "undetermined", r, f"max Re = {r:.3g} is within the tolerance band ({tol * scale:.3g}, {10 * tol * scale:.3g}]"
 
 
-def match_eigenvalues(sequence, seed=None):
+def match_eigenvalues(sequence, seed=None, at=None):
     """Reorder each eigenvalue array so that index i follows one continuous curve along the family:
-    each point is assigned to the linear extrapolation of the two previous ones (so curves that
-    cross keep their identity) by least total distance. ``seed``: the spectrum just before the first
-    point (e.g. the other branch at a fold), which fixes the order. None entries pass."""
-    out, hist = [], ([np.asarray(seed, complex)] if seed is not None and len(seed) else [])
-    for lam in sequence:
+    each point's eigenvalues are assigned to the prediction from the previous points (the linear
+    extrapolation of the last two, scaled by the family values ``at`` when given, so unequal steps
+    and gaps left by points without a solution are extrapolated correctly) by least total distance,
+    so curves that cross keep their identity instead of swapping by sorted position. ``sequence``
+    is in the order the branch runs (arc order). ``seed``: the spectrum just before the first point
+    (the other branch at a fold); it fixes the first point's order only and is not extrapolated
+    through (the family value turns back at a fold). None entries pass."""
+    out, hist = [], []
+    first_seed = np.asarray(seed, complex) if seed is not None and len(seed) else None
+    for k, lam in enumerate(sequence):
         if lam is None or len(lam) == 0:
             out.append(lam)
             continue
         lam = np.asarray(lam, complex)
-        if hist and len(hist[-1]) == len(lam):
-            pred = 2 * hist[-1] - hist[-2] if len(hist) >= 2 and len(hist[-2]) == len(lam) else hist[-1]
+        v = at[k] if at is not None else None
+        pred = None
+        if hist and len(hist[-1][0]) == len(lam):
+            pred = hist[-1][0]
+            if len(hist) >= 2 and len(hist[-2][0]) == len(lam):
+                (a, va), (b, vb) = hist[-2], hist[-1]
+                if v is not None and va is not None and vb is not None and vb != va:
+                    pred = b + (b - a) * (v - vb) / (vb - va)
+                else:
+                    pred = 2 * b - a
+        elif not hist and first_seed is not None and len(first_seed) == len(lam):
+            pred = first_seed
+        if pred is not None:
             cost = np.abs(pred[:, None] - lam[None, :])
             _, cols = linear_sum_assignment(cost)
             lam = lam[cols]
         out.append(lam)
-        hist = (hist + [lam])[-2:]
+        hist = (hist + [(lam, v)])[-2:]
     return out

@@ -1,8 +1,14 @@
 """Figures of a family record (as the thesis's Figures 3.1-3.7): real parts of the reduced
-eigenvalues against the family value, one panel per eigenvalue; the imaginary parts; a stability
-chart; and the whole spectrum in one panel (real parts solid, imaginary parts dashed, the stable
-ranges shaded and the located stability changes marked), the way stability charts are read in the
-bicycle literature (Meijaard et al. 2007, Fig. 3). Reads the record only.
+eigenvalues against the family value, one panel per eigenvalue; the imaginary parts, one panel per
+eigenvalue and one with all of them; a stability chart; and the whole spectrum in one panel (real
+parts solid, imaginary parts dashed, the stable ranges shaded and the located stability changes
+marked), the way stability charts are read in the bicycle literature (Meijaard et al. 2007,
+Fig. 3). Reads the record only.
+
+"Eigenvalue k" is one curve followed by continuity along the family, not the k-th in sorted order:
+the record's eigenvalues are matched point to point along each branch (nhstudy.equilibria.eigen
+match_eigenvalues), and each branch is drawn in the order it runs, so where two eigenvalues cross
+each keeps its panel and colour.
 Files: ``out_dir/figures/<name>_{real,imag,stability,spectrum}.{svg,png}``."""
 from __future__ import annotations
 
@@ -19,8 +25,10 @@ COLORS = {"spectrally_stable": "#2a9d8f", "unstable": "#e76f51", "undetermined":
 
 
 def _series(rec, branch, part):
+    """(family values, one list per eigenvalue curve) of a branch, in the order the branch runs
+    (the record's order: the grid order for branch 0, the arc order past a fold), so a line is
+    drawn along the curve even where a branch turns in the family value."""
     pts = [p for p in rec["points"] if p["branch"] == branch and p["status"] == "ok" and p["family"] is not None]
-    pts.sort(key=lambda p: p["family"])
     xs = [p["family"] for p in pts]
     dim = max((len(p["eigenvalues"]) for p in pts), default=0)
     ys = [[p["eigenvalues"][i][part] if i < len(p["eigenvalues"]) else float("nan") for p in pts] for i in range(dim)]
@@ -37,6 +45,27 @@ def _save(fig, out_dir: Path, stem: str):
     return str(svg.relative_to(out_dir)), str(png.relative_to(out_dir))
 
 
+CURVE_COLORS = ("#264653", "#e76f51", "#2a9d8f", "#8d5a97", "#e9c46a", "#577590", "#f4a261", "#90be6d",
+                "#43aa8b", "#bc4749")
+
+
+def _combined_imaginary(ax, rec, xs0, ys0, xs1, ys1, label):
+    """All imaginary parts in one panel, one colour per tracked eigenvalue (branch 1 dashed)."""
+    for i, ys in enumerate(ys0):
+        color = CURVE_COLORS[i % len(CURVE_COLORS)]
+        ax.plot(xs0, ys, lw=1.2, color=color, label=f"{i + 1}")
+        if xs1 and i < len(ys1):
+            ax.plot(xs1, ys1[i], lw=0.9, ls="--", color=color)
+    for end in rec["ends"]:
+        if end["kind"] in ("fold", "no_solution"):
+            ax.axvline(end["at"], color="#999999", lw=0.8, ls=":")
+    ax.axhline(0.0, color="#cccccc", lw=0.6)
+    ax.set_title("Imaginary parts of all eigenvalues", fontsize=9)
+    ax.legend(fontsize=6, ncol=2, loc="best", frameon=False, title="eigenvalue", title_fontsize=6)
+    ax.tick_params(labelsize=7)
+    ax.set_xlabel(label, fontsize=8)
+
+
 def _panels(rec, name, out_dir, part):
     fam = rec["family"]
     label = fam["name"]
@@ -45,14 +74,18 @@ def _panels(rec, name, out_dir, part):
     dim = len(ys0)
     if dim == 0:
         return None
-    cols = min(dim, 4)
-    rows = -(-dim // cols)
+    panels = dim + (1 if part == 1 else 0)       # the imaginary parts get a panel with all of them
+    cols = min(panels, 4)
+    rows = -(-panels // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.5 * rows), squeeze=False, sharex=True)
     word = "Real" if part == 0 else "Imaginary"
     for i in range(rows * cols):
         ax = axes[i // cols][i % cols]
-        if i >= dim:
+        if i >= panels:
             ax.axis("off")
+            continue
+        if i == dim:
+            _combined_imaginary(ax, rec, xs0, ys0, xs1, ys1, label)
             continue
         ax.plot(xs0, ys0[i], lw=1.4, color="#264653", label="branch 0")
         if xs1 and i < len(ys1):
@@ -69,9 +102,11 @@ def _panels(rec, name, out_dir, part):
             ax.set_ylim(-lim, lim)
         ax.set_title(f"{word} part of eigenvalue {i + 1}", fontsize=9)
         ax.tick_params(labelsize=7)
-        if i // cols == rows - 1:
+        if i // cols == rows - 1 or i + cols >= panels:     # the lowest panel of its column
             ax.set_xlabel(label, fontsize=8)
-    fig.suptitle(f"{name}: {word.lower()} parts of the reduced eigenvalues vs {label}", fontsize=10)
+            ax.xaxis.set_tick_params(labelbottom=True)
+    fig.suptitle(f"{name}: {word.lower()} parts of the reduced eigenvalues vs {label} (each eigenvalue followed "
+                 f"by continuity)", fontsize=10)
     fig.tight_layout()
     stem = f"{name}_{'real' if part == 0 else 'imag'}"
     svg, png = _save(fig, out_dir, stem)

@@ -7,7 +7,8 @@ Record of one entry (``ctx.equilibria[name]`` and ``results["equilibria"][name]`
     pin             {coordinate: value}
     family          null, or {"name", "expr" | "parameter", "values": {"from", "to", "num"}}
     tolerance, residual_tol, stability_rule     the stated rule (nhstudy.equilibria.eigen)
-    points          one per grid value (in grid order), then points of a returning branch:
+    points          one per grid value (in grid order), then points of a returning branch (in the
+                    order the branch runs):
         family      the family value (null without a family)
         branch      0 for the branch from the start, 1 for the branch past a fold
         status      "ok" | "no_solution";  reason (why no solution, else "")
@@ -16,6 +17,7 @@ Record of one entry (``ctx.equilibria[name]`` and ``results["equilibria"][name]`
         omega       {symmetry: group velocity} (relative equilibria)
         residual    max-norm residual of the equations
         eigenvalues [[re, im], ...] reduced ones, matched along the family so index i is one curve
+                    (followed by continuity along each branch, so crossing eigenvalues keep their index)
         max_real, stability ("spectrally_stable" | "unstable" | "undetermined"), stability_reason
         dimension   number of reduced eigenvalues; scale: max(1, ||reduced Jacobian||_2) of the rule
     ends            [{"side": "from" | "to", "at", "kind": "fold" | "no_solution" | "range", "reason"}]
@@ -109,10 +111,12 @@ def solve_entry(model, eqs, spec: EquilibriumSpec, parameter_values: dict) -> di
         rec, lam = _point_record(E, p, spec, eliminated)
         records.append(rec)
         spectra.append(lam)
-    # consistent eigenvalue order along each branch; a returning branch starts from the spectrum of
-    # branch 0 nearest to its first point (the branches meet at the fold)
+    # consistent eigenvalue order along each branch, point to point in the order the branch runs
+    # (branch 0 in grid order, a returning branch in arc order); a returning branch starts from the
+    # spectrum of branch 0 nearest to its first point (the branches meet at the fold)
     idx0 = [i for i, r in enumerate(records) if r["branch"] == 0 and spectra[i] is not None]
-    for i, lam in zip(idx0, match_eigenvalues([spectra[i] for i in idx0])):
+    values = [r["family"] for r in records]
+    for i, lam in zip(idx0, match_eigenvalues([spectra[i] for i in idx0], at=[values[i] for i in idx0])):
         spectra[i] = lam
     for branch in sorted({r["branch"] for r in records} - {0}):
         idx = [i for i, r in enumerate(records) if r["branch"] == branch and spectra[i] is not None]
@@ -120,7 +124,7 @@ def solve_entry(model, eqs, spec: EquilibriumSpec, parameter_values: dict) -> di
         if idx and idx0:
             near = min(idx0, key=lambda j: abs(records[j]["family"] - records[idx[0]]["family"]))
             seed = spectra[near]
-        for i, lam in zip(idx, match_eigenvalues([spectra[i] for i in idx], seed)):
+        for i, lam in zip(idx, match_eigenvalues([spectra[i] for i in idx], seed, at=[values[i] for i in idx])):
             spectra[i] = lam
     for i, lam in enumerate(spectra):
         if lam is not None:

@@ -152,6 +152,10 @@ def section_summary(ctx: Context) -> dict:
             else:
                 findings.append({"kind": "refuted", "text": f"claim “{c.get('name')}” is refuted",
                                  "href": "#claims"})
+        elif c.get("unreadable") and isinstance(c.get("reading"), dict):
+            findings.append({"kind": "unreadable", "text": f"claim “{c.get('name')}” is unreadable as printed; its "
+                                                           f"reading is {c['reading'].get('verdict')}",
+                             "href": "#claims"})
     if comparison.get("regressed"):
         findings.append({"kind": "failed", "text": "regression against the baseline",
                          "href": "#comparison"})
