@@ -338,7 +338,7 @@ def swap_in(staging: Path, out_dir: Path):
 def _prepare(study, progress):
     """Derive, compile and solve every initial state; InputError (exit 2) before any work is written."""
     from .cache import cached_derive
-    from .simulate.initial import initial_problems
+    from .simulate.initial import simulation_initial_states
     timings = {}
     t0 = time.perf_counter()
     progress.log(f"deriving {study.model.name} ({', '.join(study.formulations or ['all formulations'])})")
@@ -350,17 +350,9 @@ def _prepare(study, progress):
     problem = _compile(der.primary, values)
     ctx = StudyContext(study=study, model=study.model, derivation=der, problem=problem,
                        problems={"lagrange_dalembert": problem}, log=progress.log)
-    compiled = {(): problem}
-    issues = []
-    for i, spec in enumerate(study.simulations):
-        key = tuple(sorted(spec.parameters.items()))
-        if key not in compiled:
-            compiled[key] = _compile(der.primary, {**values, **spec.parameters})
-        p = compiled[key]
-        x0, found = initial_problems(p, spec.initial, project=spec.project, file=study.path,
-                                     where=f"simulations[{i}].initial", line=spec.line)
-        issues += found
-        ctx.simulations[spec.name] = {"problem": p, "x0": x0}
+    states, issues = simulation_initial_states(study, der.primary, lambda params: _compile(der.primary, params),
+                                               problem)
+    ctx.simulations.update(states)
     timings["compile"] = time.perf_counter() - t0
     if issues:
         raise InputError(issues)

@@ -115,8 +115,26 @@ def section_module(name: str):
 
 
 def validate_study(path) -> None:
-    """`nhstudy validate` entry point: raise InputError with every problem, or return None."""
-    load_study(path)
+    """`nhstudy validate` entry point: raise InputError with every problem, or return None.
+
+    Beyond the file itself, the simulations' initial states are solved as `nhstudy run` solves them
+    (velocities left out from the constraints; an inconsistent or under-determined set, positions
+    off a kept holonomic constraint): this needs the equations, derived (Lagrange-d'Alembert only)
+    and compiled through the cache, so a second validate, and the run after it, reuse them."""
+    study = load_study(path)
+    check_initial_states(study)
+
+
+def check_initial_states(study) -> None:
+    """Raise InputError with every problem of the simulations' initial states (as `run` words them)."""
+    if not study.simulations:
+        return
+    from .cache import cached_compile, cached_derive
+    from .simulate.initial import simulation_initial_states
+    der = cached_derive(study.model, ["lagrange_dalembert"])
+    _, issues = simulation_initial_states(study, der.primary, lambda params: cached_compile(der.primary, params))
+    if issues:
+        raise InputError(issues)
 
 
 def _number(P, container, key, where, *, positive=False, integer=False, default=None):

@@ -11,7 +11,7 @@ from scipy.linalg import qr
 from ..errors import InputError, Problem
 from .system import holonomic_rows, project_state
 
-__all__ = ["initial_state", "initial_problems"]
+__all__ = ["initial_state", "initial_problems", "simulation_initial_states"]
 
 TOL = 1e-9
 
@@ -95,3 +95,24 @@ def initial_state(problem, initial: dict, **kw):
     if problems:
         raise InputError(problems)
     return x
+
+
+def simulation_initial_states(study, equations, compile_problem, base=None):
+    """({simulation name: {"problem", "x0"}}, [Problem]) for every simulation of a study: the
+    initial state of each solved on its own compiled problem (one per set of per-simulation
+    parameters; ``compile_problem(parameters)``, ``base`` the one at the study's values), each
+    problem located at ``simulations[i].initial`` of the study file. `nhstudy run` and `nhstudy
+    validate` both use it, so an inconsistent initial velocity reads the same in both."""
+    values = study.model.parameter_values
+    compiled = {(): base if base is not None else compile_problem(values)}
+    states, issues = {}, []
+    for i, spec in enumerate(study.simulations):
+        key = tuple(sorted(spec.parameters.items()))
+        if key not in compiled:
+            compiled[key] = compile_problem({**values, **spec.parameters})
+        p = compiled[key]
+        x0, found = initial_problems(p, spec.initial, project=spec.project, file=study.path,
+                                     where=f"simulations[{i}].initial", line=spec.line)
+        issues += found
+        states[spec.name] = {"problem": p, "x0": x0}
+    return states, issues
