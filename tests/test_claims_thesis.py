@@ -55,8 +55,9 @@ def test_thesis_brackets(claims):
 @pytest.mark.slow
 def test_thesis_equations(claims):
     # z' = {E, z} must give q' = u on D: x' = 4/5 x' + 1/5 x' with the dot restored in (3.90)
-    assert claims["(3.90) h*dot(f)"]["verdict"] == "confirmed"
-    assert claims["(3.90) as printed"]["verdict"] == "refuted"
+    c = claims["(3.90)"]
+    assert c["verdict"] == "refuted" and c["typo"] and c["reading"]["verdict"] == "confirmed"
+    assert c["reading"]["edit"].startswith("one symbol: f -> dot(f)")
     # g' = g' exactly, so (3.93) is off by 4 g sigma10/rho^2
     assert same(claims["(3.93)"]["difference"], "4*g*(g*dot(g) + h*dot(h))/(g**2 + h**2)")
     assert same(claims["(3.187)"]["difference"], "8*(g*dot(g) + h*dot(h))")
@@ -72,3 +73,40 @@ def test_thesis_rest_state_and_family(claims):
     # (3.199) = 0 at a fixed point gives sigma4 = -rho8 sigma17 / R, the opposite sign of (3.210)
     assert claims["(3.199) at the fixed points"]["verdict"] == "confirmed"
     assert claims["(3.210)"]["verdict"] == "refuted"
+
+
+@pytest.mark.slow
+def test_thesis_typos_are_counted_apart_from_errors(claims):
+    # (3.50) X_e = -4/(M R^2) d/de' gives [e, e'] = -4/(M R^2): (3.67) prints -1, a one-number typo
+    for n in ("(3.67) [e, dot(e)]", "(3.68) [f, dot(f)]"):
+        assert claims[n]["verdict"] == "refuted" and claims[n]["typo"], n
+        assert claims[n]["reading"]["edit"] == "one number: -1 -> -4 (in equals)"
+    # (3.69): [g, g'] = -4/(M R^2) (1 - 4 g^2/(5 rho^2)): the same repair does not rescue it
+    c = claims["(3.69) [g, dot(g)]"]
+    assert c["verdict"] == "refuted" and not c["typo"] and c["readings"][0]["verdict"] == "refuted"
+    for n in ("(3.84)", "(3.85)", "(3.91)", "(3.92)"):
+        assert claims[n]["typo"] and claims[n]["reading"]["verdict"] == "confirmed", n
+    from nhstudy.verdicts import claim_counts
+    counts = claim_counts(claims.values())
+    assert counts["typo"] == 7 and counts["unreadable"] == 3
+
+
+@pytest.mark.slow
+def test_thesis_garbled_prints_are_undetermined_and_their_readings_hold(claims):
+    # x'', e'', f'' do not involve (3.86)-(3.87): (3.89) with the thesis's own brackets gives the
+    # tool's accelerations, so the refutations of the printed (3.95)-(3.97) came from the extraction
+    for n in ("(3.95)", "(3.96)", "(3.97)"):
+        c = claims[n]
+        assert c["verdict"] == "undetermined" and c["unreadable"] and c["reading"]["verdict"] == "confirmed", n
+    # g'' does involve (3.86): the printed (3.98) stays refuted, traced there
+    assert "the first refuted step is (3.86)" in claims["(3.98) as printed, fd read as fg"]["detail"]
+
+
+@pytest.mark.slow
+def test_thesis_sigma12_holds_on_the_branch_rolling_forward(claims):
+    c = claims["(3.212) sigma12 >= 0"]
+    assert c["verdict"] == "confirmed"
+    assert [(b["branch"], b["verdict"]) for b in c["branches"]] == [("dot(x) > 0", "confirmed"),
+                                                                    ("dot(x) <= 0", "refuted")]
+    lo, hi = c["value_range"]
+    assert 0.004 < lo < 0.006 and 0.76 < hi < 0.77
