@@ -14,12 +14,14 @@ Each kind lives in one small module registered by the key that names it in a cla
     identity         two expressions are equal everywhere or on the constraint distribution
     trajectory       a simulated motion reverses an expression, its first zero, its final value
     eigenvalues      the reduced eigenvalues of an equilibrium at a family value
+    flow             the velocities q' = dH/dp of a Hamiltonian at the momenta p = dS/dq of an S
 
 Pipeline interface:
     ``validate(raw, problems, container, key, model=None)`` adds every problem of the section to
     ``problems`` (the study's collector); ``run(ctx) -> list[dict]`` returns the results.json
     ``claims`` list. Each record has ``name, kind, verdict (confirmed | refuted | undetermined),
-    measured, detail, source, difference, must_hold`` and ``failed``. **The run fails (exit 1) iff
+    measured, detail, source, difference, must_hold, typo`` and ``failed`` (and ``reading``,
+    ``readings``, ``unreadable``, ``verdict_text``, ``branches`` where they apply). **The run fails (exit 1) iff
     ``claims_failed(records)``**, i.e. some record has ``failed: true`` = a ``must_hold`` claim that
     is not confirmed (refuted, or undetermined: what must hold has to be shown to hold). A refuted
     claim without ``must_hold`` is a finding, not a failure.

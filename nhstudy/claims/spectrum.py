@@ -97,7 +97,8 @@ def check(spec, env, assume):
     tool = np.array([complex(*e) for e in p["eigenvalues"]])
     claimed = np.array(spec["equals"])
     tols = np.array([spec["tol"] if spec["tol"] is not None else 1e-8 * max(1.0, abs(c)) for c in claimed])
-    where = f"of '{spec['equilibrium']}'" + (f" at {spec['at']:g}" if spec["at"] is not None else "")
+    where = f"of '{spec['equilibrium']}'" + (f" at {spec['at']:g}" if spec["at"] is not None else "") + (
+        f" on the branch {spec['branch'].label}" if spec.get("branch") is not None else "")
     if len(claimed) > len(tool):
         return {"verdict": "refuted", "measured": None,
                 "detail": f"{len(claimed)} eigenvalues claimed, but the tool's reduced linearization {where} has "
