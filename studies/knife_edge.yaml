@@ -72,6 +72,28 @@ claims:
     note: "hamiltonian: the paper's (120), for comparison; the verdict is about the system's own H"
   - {name: "(120) Hamiltonian", source: "(120)", matrix: hamiltonian, assume: {m: 1, J: 1, alpha: 0},
      equals: (p_phi + (p_x**2*cos(phi) - p_y**2*sin(phi))/2)**2/2}
+  # (124)-(126): the flow q' = dH/dp of (120) at the momenta p = dS/dq of (112), i.e. (113)-(115)
+  # substituted into (121)-(123), with the paper's alpha_2 = 1/alpha_1, alpha_3 = -1/alpha_1 of (102), (105)
+  - name: "(124) phi' = alpha_1 on the flow of (120)"
+    source: "(121), (124)"
+    flow: {dot(phi): alpha1}
+    generating: &S112 phi*alpha1 + x*alpha2 + y*alpha3 - alpha1**2*t/2 - alpha2**2*sin(phi)/2 - alpha3**2*cos(phi)/2
+    hamiltonian: &H120 (p_phi + (p_x**2*cos(phi) - p_y**2*sin(phi))/2)**2/2
+    constants: [alpha1, alpha2, alpha3]
+  - name: "(125) x' = cos(phi) on the flow of (120)"
+    source: "(122), (125)"
+    flow: {dot(x): cos(phi)}
+    generating: *S112
+    hamiltonian: *H120
+    constants: [alpha1, alpha2, alpha3]
+    relations: {alpha2: 1/alpha1}
+  - name: "(126) y' = sin(phi) on the flow of (120)"
+    source: "(123), (126)"
+    flow: {dot(y): sin(phi)}
+    generating: *S112
+    hamiltonian: *H120
+    constants: [alpha1, alpha2, alpha3]
+    relations: {alpha3: -1/alpha1}
   - name: "(121)-(123) velocities from (120)"
     source: "(121)-(123)"
     matrix: hamilton_equations
@@ -84,6 +106,14 @@ claims:
     source: "(130)-(132)"
     matrix: hamilton_equations
     assume: {m: 1, J: 1, alpha: 0}
+    note: "against the system's own Hamilton equations p' = -dH/dq + A^T lambda"
+    equals: {dot(p_phi): 0, dot(p_x): lambda_no_side_slip*sin(phi), dot(p_y): -lambda_no_side_slip*cos(phi)}
+  - name: "(130)-(132) from (120) by (127)-(129)"
+    source: "(127)-(132)"
+    matrix: hamilton_equations
+    hamiltonian: *H120
+    assume: {m: 1, J: 1, alpha: 0}
+    note: "the paper derives (130)-(132) from its H (120) with (127)-(129): p' = -dH/dq + lambda df/d(dot(q))"
     equals: {dot(p_phi): 0, dot(p_x): lambda_no_side_slip*sin(phi), dot(p_y): -lambda_no_side_slip*cos(phi)}
 # Relative equilibria (nhstudy.equilibria) on the level plane (alpha = 0, the paper's case): the
 # straight motion (phi fixed, speed v along the blade) is the flow of the translations; the

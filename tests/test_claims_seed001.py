@@ -63,3 +63,21 @@ def test_74_to_77_are_true_but_do_not_follow_from_60(disk):
     # claimed - derived = 0 - (-dH/dphi)
     assert sp.simplify(parse(r["difference"]["dot(p_phi)"]) - dH_dphi) == 0
     assert "with the system's own H the claim is confirmed" in r["detail"]
+
+
+def test_the_knife_edge_step_is_the_same(disk):
+    """Example 2: (120) = B^2/2 with B = p_phi + (p_x^2 cos(phi) - p_y^2 sin(phi))/2 and S (112): B =
+    alpha1 at p = dS/dq, so phi' = alpha1 (124), x' = alpha1 alpha2 cos(phi) = cos(phi) when alpha2 =
+    1/alpha1 (125), y' = -alpha1 alpha3 sin(phi) = sin(phi) when alpha3 = -1/alpha1 (126); dH/dphi is
+    not 0, so (130) p_phi' = 0 does not follow from (120) (it holds with the system's own H)."""
+    doc = load_yaml(resolve_study("knife_edge"))
+    model = load_system(resolve_system("knife_edge")).with_parameters(doc.data["parameters"])
+    by_name = {c["name"]: c for c in doc.data["claims"]}
+    names = ["(124) phi' = alpha_1 on the flow of (120)", "(125) x' = cos(phi) on the flow of (120)",
+             "(126) y' = sin(phi) on the flow of (120)", "(130)-(132) from (120) by (127)-(129)"]
+    recs = {r["name"]: r for r in check_model(model, [by_name[n] for n in names])}
+    assert [recs[n]["verdict"] for n in names] == ["confirmed"] * 3 + ["refuted"]
+    r = recs[names[3]]
+    assert list(r["difference"]) == ["dot(p_phi)"] and r["with_system_hamiltonian"] == "confirmed"
+    B = parse("p_phi + (p_x**2*cos(phi) - p_y**2*sin(phi))/2")
+    assert sp.simplify(parse(r["difference"]["dot(p_phi)"]) - sp.diff(B**2 / 2, parse("phi"))) == 0
