@@ -141,6 +141,7 @@ def test_one_edit_is_measured_on_the_parsed_expressions(printed, repaired, kind)
     ("sin(x)", "cos(x)"),                   # another function
     ("m*g*x", "2*m*g*y"),                   # a factor and a symbol
     ("x", "x"),                             # nothing
+    ("0.3142", "0.7549"),                   # another measured value, not a misprinted factor
 ])
 def test_more_than_one_edit_is_not_small(printed, repaired):
     assert one_edit(parse(printed), parse(repaired)) is None

@@ -6,7 +6,9 @@ terms or factors do not count):
 
     sign     one subexpression negated: a term, a factor or the whole (a + b -> a - b, -x -> x)
     factor   one subexpression multiplied by a number or a name or their reciprocal (x -> 4*x,
-             x/2 -> x, R*x -> x), or one number changed (-1/(M*R**2) -> -4/(M*R**2))
+             x/2 -> x, R*x -> x), or one number changed (-1/(M*R**2) -> -4/(M*R**2)); the numbers
+             are small fractions (numerator and denominator at most 64): a measured value such as
+             0.3142 -> 0.7549 is another result, not a misprinted factor
     symbol   one name replaced by another, at one place or everywhere (an index lambda_1 ->
              lambda_3, a lost dot f -> dot(f), a letter g -> G)
 
@@ -28,6 +30,7 @@ __all__ = ["Edit", "one_edit", "spec_edits", "describe", "MAX_SEARCH_NODES"]
 
 MAX_SEARCH_NODES = 400      # the subtree searched place by place when the walk cannot locate the edit
 MAX_OPS_CHANGE = 6          # an edit adds or removes at most this many operations
+MAX_TERM = 64               # a factor or a changed number is p/q with |p|, q at most this
 
 
 @dataclass(frozen=True)
@@ -101,14 +104,19 @@ def _focus(p, q, path=()):
     return path, p, q
 
 
+def _simple(n) -> bool:
+    """A number a misprint can change: a small fraction (not a measured value)."""
+    return isinstance(n, sp.Rational) and abs(n.p) <= MAX_TERM and n.q <= MAX_TERM
+
+
 def _candidates(sub, p_all, q_all):
     """(kind, replacement, token) edits of the subtree ``sub`` to try."""
     yield "sign", -sub, ""
-    numbers = {n for n in (p_all.atoms(sp.Number) | q_all.atoms(sp.Number)) if n not in (0, 1, -1)}
+    numbers = {n for n in (p_all.atoms(sp.Number) | q_all.atoms(sp.Number)) if n not in (0, 1, -1) and _simple(n)}
     names = p_all.free_symbols | q_all.free_symbols
-    if isinstance(sub, sp.Number):
+    if isinstance(sub, sp.Number) and _simple(sub):
         for n in q_all.atoms(sp.Number):
-            if n != sub:
+            if n != sub and _simple(n):
                 yield "number", n, _txt(n)
     if isinstance(sub, sp.Symbol):
         for s in sorted(names, key=lambda s: s.name):
