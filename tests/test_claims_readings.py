@@ -69,6 +69,20 @@ def test_a_garbled_print_is_undetermined_next_to_its_reading(knife):
     assert claim_counts([rec]) == {"confirmed": 0, "refuted": 0, "typo": 0, "undetermined": 1, "unreadable": 1}
 
 
+def test_the_tool_says_whether_it_sees_the_garbling_itself(knife):
+    # the knife edge is reversible (no force depends on the velocities): v is odd in them, so v' is
+    # even; a print with an odd part (a stray dot) is garbled in a way the tool can see
+    seen = _one(knife, {"name": "v'", "rate": SPEED, "equals": "g*sin(alpha)*cos(phi) + dot(phi)",
+                        "unreadable": "a stray dot", "reading": [{"repair": "dot removed",
+                                                                  "equals": "g*sin(alpha)*cos(phi)"}]})
+    assert seen["printed_evidence"].startswith("nhstudy's own check agrees that the print is garbled")
+    assert "mixes even and odd parts" in seen["detail"]
+    unseen = _one(knife, {"name": "v'", "rate": SPEED, "equals": "g*sin(alpha)*cos(phi)*dot(x)**2 - 3",
+                          "unreadable": "the fraction bar", "reading": [{"repair": "bar restored",
+                                                                         "equals": "g*sin(alpha)*cos(phi)"}]})
+    assert unseen["printed_evidence"].startswith("nhstudy sees no parity defect")
+
+
 def test_a_trace_through_a_typo_counts_it_by_its_repair(knife):
     recs = check_model(knife, [
         {"name": "step", "rate": SPEED, "equals": "-g*sin(alpha)*cos(phi)",

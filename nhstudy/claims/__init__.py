@@ -43,8 +43,8 @@ from pathlib import Path
 
 from ..errors import Document, InputError, Problems, did_you_mean
 from ..expr import ExprError, parse, sym
-from . import (bracket, branches, flow, hamilton_jacobi, identity, integral, matrix, rate, reading, solution,
-               spectrum, stability, trajectory, value)
+from . import (bracket, branches, flow, hamilton_jacobi, identity, integral, matrix, parity, rate, reading,
+               solution, spectrum, stability, trajectory, value)
 from .env import Env
 from .spec import COMMON_KEYS, Checker, Names, parse_definitions
 
@@ -241,6 +241,8 @@ def check_claims(parsed, env, log=lambda m: None) -> list:
         t0 = time.perf_counter()
         if unreadable is not None:
             rec = {"verdict": "undetermined", "measured": None, "detail": ""}
+            if kind is rate:
+                rec["printed_evidence"] = parity.rate_parity_evidence(spec, env, assume)
         else:
             rec = _per_branch(kind, spec, env, assume, _check(kind, spec, env, assume))
         if readings and (unreadable is not None or rec.get("verdict") != "confirmed"):

@@ -18,7 +18,8 @@ printed one; the record says which reading holds:
   the repair '...'"; the report counts it apart from errors;
 * refuted as printed and no repair confirmed: an error (the repairs' verdicts say the typo was not it);
 * ``unreadable``: the printed form is not checked, the verdict is ``undetermined`` with the reason,
-  and the reading's verdict stands next to it.
+  and the reading's verdict stands next to it (for a rate, with the tool's own parity evidence,
+  nhstudy.claims.parity).
 """
 from __future__ import annotations
 
@@ -153,8 +154,10 @@ def decide(printed: dict, readings, results, unreadable: str | None) -> dict:
         out.update(verdict="undetermined", measured=None, difference=None, unreadable=unreadable, typo=False)
         out["verdict_text"] = (f"undetermined as printed (unreadable); the reading '{chosen['repair']}' is "
                                f"{chosen['verdict']}")
-        out["detail"] = (f"the printed form is unreadable: {unreadable}; it is not checked. The reading "
-                         f"'{chosen['repair']}' is {chosen['verdict']}: {chosen['detail']}")
+        seen = printed.get("printed_evidence")
+        out["detail"] = (f"the printed form is unreadable: {unreadable}; it is not checked"
+                         + (f" ({seen})" if seen else "") + f". The reading '{chosen['repair']}' is "
+                         f"{chosen['verdict']}: {chosen['detail']}")
         if len(recs) > 1:
             out["detail"] += "; other readings: " + "; ".join(f"'{r['repair']}' {r['verdict']}" for r in recs
                                                              if r is not chosen)
