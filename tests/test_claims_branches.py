@@ -116,7 +116,8 @@ def test_several_conditions_and_stability_on_a_branch(claims):
 ])
 def test_a_bad_branch_is_refused_with_its_place(tmp_path, branch, path, words):
     (tmp_path / "system.yaml").write_text(SYSTEM)
-    (tmp_path / "study.yaml").write_text(STUDY + f"  - {{name: c, value: dot(y), at: orbit, equals: 0, branch: {branch}}}\n")
+    claim = f"  - {{name: c, value: dot(y), at: orbit, equals: 0, branch: {branch}}}\n"
+    (tmp_path / "study.yaml").write_text(STUDY + claim)
     with pytest.raises(InputError) as err:
         load_study(tmp_path / "study.yaml")
     found = [q for q in err.value.problems if q.path == path]

@@ -41,7 +41,8 @@ def test_65_to_69_hold_on_the_flow_of_60_at_the_momenta_of_50(disk):
              "(69) y' = theta' sin(phi) on the flow of (60)"]
     recs = _check(disk, *names)
     assert [recs[n]["verdict"] for n in names] == ["confirmed"] * 5
-    assert "dot(x) = alpha1*cos(phi)" in recs[names[1]]["detail"] and "alpha3 = alpha1/alpha2" in recs[names[1]]["detail"]
+    detail = recs[names[1]]["detail"]
+    assert "dot(x) = alpha1*cos(phi)" in detail and "alpha3 = alpha1/alpha2" in detail
 
 
 def test_66_needs_the_papers_alpha3(disk):

@@ -91,7 +91,8 @@ def belt():
     eqs = derive(model, ["lagrange_dalembert"]).primary
     doc = load_yaml(ROOT / "studies" / "pseudo_rigid_disc.yaml")
     P = Problems(doc)
-    spec = {s.name: s for s in validate(doc.data["equilibria"], P, doc.data, "equilibria", model=model)}["conveyor_belt"]
+    specs = {s.name: s for s in validate(doc.data["equilibria"], P, doc.data, "equilibria", model=model)}
+    spec = specs["conveyor_belt"]
     assert P.items == []
     coarse = solve_entry(model, eqs, spec, model.parameter_values)
     h = spec.family.values[1] - spec.family.values[0]

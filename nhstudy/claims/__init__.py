@@ -21,8 +21,8 @@ Pipeline interface:
     ``problems`` (the study's collector); ``run(ctx) -> list[dict]`` returns the results.json
     ``claims`` list. Each record has ``name, kind, verdict (confirmed | refuted | undetermined),
     measured, detail, source, difference, must_hold, typo`` and ``failed`` (and ``reading``,
-    ``readings``, ``unreadable``, ``verdict_text``, ``branches`` where they apply). **The run fails (exit 1) iff
-    ``claims_failed(records)``**, i.e. some record has ``failed: true`` = a ``must_hold`` claim that
+    ``readings``, ``unreadable``, ``verdict_text``, ``branches`` where they apply). **The run fails
+    (exit 1) iff ``claims_failed(records)``**, i.e. some record has ``failed: true`` = a ``must_hold`` claim that
     is not confirmed (refuted, or undetermined: what must hold has to be shown to hold). A refuted
     claim without ``must_hold`` is a finding, not a failure.
 

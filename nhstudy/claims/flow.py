@@ -50,7 +50,8 @@ def parse(ck):
                 from ..errors import did_you_mean
                 keys = [f"dot({q})" for q in coords] if coords is not None else []
                 ck.P.add(f"{ck.where}.{KEY}.{k}", f"'{k}' is not the velocity of a coordinate"
-                         + did_you_mean(str(k), keys) + (f"; expected one of {', '.join(keys)}" if keys else ""), raw, k)
+                         + did_you_mean(str(k), keys) + (f"; expected one of {', '.join(keys)}" if keys else ""),
+                         raw, k)
                 continue
             e = ck.expr(KEY, text=v, path=f"{ck.where}.{KEY}.{k}", container=raw, ckey=k, extra=consts)
             if e is not None:
@@ -105,7 +106,8 @@ def check(spec, env, assume):
     actual = [settle(field[k]) for k in keys]
     rec = compare(claimed, actual, env, rtol=spec["tol"])
     which = "the system's own H" if own else "the claim's hamiltonian"
-    shown = "; ".join(f"dot({k}) = {text(sp.simplify(a) if sp.count_ops(a) < 200 else a)}" for k, a in zip(keys, actual))
+    shown = "; ".join(f"dot({k}) = {text(sp.simplify(a) if sp.count_ops(a) < 200 else a)}"
+                      for k, a in zip(keys, actual))
     rec["detail"] = (f"q' = dH/dp of {which} at p = dS/dq" + (" with " + ", ".join(
         f"{k.name} = {text(v)}" for k, v in rel.items()) if rel else "") + f": {shown}; " + rec["detail"])
     if rec["verdict"] == "refuted" and len(keys) > 1:

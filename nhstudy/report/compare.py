@@ -180,11 +180,13 @@ def _claims(comp, old, new):
                                        REGRESSED, "the verdict changed"))
         elif "typo" in x and "typo" in y and bool(x["typo"]) != bool(y["typo"]):
             comp.changes.append(Change("claim", name, "typo", bool(x["typo"]), bool(y["typo"]), REGRESSED,
-                                       "the repair that confirms it " + ("now holds" if y["typo"] else "no longer holds")))
+                                       "the repair that confirms it "
+                                       + ("now holds" if y["typo"] else "no longer holds")))
         rx = (x.get("reading") or {}).get("verdict") if isinstance(x.get("reading"), dict) else None
         ry = (y.get("reading") or {}).get("verdict") if isinstance(y.get("reading"), dict) else None
         if x.get("unreadable") and y.get("unreadable") and rx != ry:
-            comp.changes.append(Change("claim", name, "reading", rx, ry, REGRESSED, "the verdict of its reading changed"))
+            comp.changes.append(Change("claim", name, "reading", rx, ry, REGRESSED,
+                                       "the verdict of its reading changed"))
 
 
 def _small_is_good(comp, area, item, quantity, was, now):
