@@ -170,5 +170,8 @@ def decide(printed: dict, readings, results, unreadable: str | None) -> dict:
                          f"{chosen['detail']}. As printed: {printed.get('detail', '')}")
     elif recs:
         tried = "; ".join(f"'{r['repair']}' ({r.get('edit', '')}) is {r['verdict']}" for r in recs)
-        out["detail"] = f"{printed.get('detail', '')}; the repair(s) do not rescue it: {tried}"
+        if printed.get("verdict") == "refuted":
+            out["detail"] = f"{printed.get('detail', '')}; the repair(s) do not rescue it: {tried}"
+        else:       # not decided as printed: the repairs are reported, but a typo needs a refuted print
+            out["detail"] = f"{printed.get('detail', '')}; not decided as printed, so no typo is claimed: {tried}"
     return out

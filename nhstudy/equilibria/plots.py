@@ -110,8 +110,10 @@ def _panels(rec, name, out_dir, part):
     fig.tight_layout()
     stem = f"{name}_{'real' if part == 0 else 'imag'}"
     svg, png = _save(fig, out_dir, stem)
-    return {"section": "equilibria", "key": stem, "title": f"{name}: {word.lower()} parts of the reduced eigenvalues",
-            "svg": svg, "png": png}
+    title = f"{name}: {word.lower()} parts of the reduced eigenvalues" + (
+        ", each followed along the family, and all of them together" if part == 1 else
+        ", each followed along the family")
+    return {"section": "equilibria", "key": stem, "title": title, "svg": svg, "png": png}
 
 
 def _stability_chart(rec, name, out_dir):
