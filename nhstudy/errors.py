@@ -51,6 +51,13 @@ class Document:
     def line(self, container, key):
         return self._lines.get(id(container), {}).get(key)
 
+    def merge_lines(self, new, *sources):
+        """Give the mapping ``new`` (built from ``sources``, later ones winning) their keys' lines."""
+        lines = {}
+        for s in sources:
+            lines.update(self._lines.get(id(s), {}))
+        self._lines[id(new)] = lines
+
 
 def load_yaml(path) -> Document:
     """Read a YAML file safely and within bounds (nhstudy.yaml_reader: no tags, no code, a capped

@@ -12,7 +12,7 @@ from ..errors import InputError, Problem
 from ..numeric import SingularSystemError
 from .system import holonomic_rows, project_state
 
-__all__ = ["initial_state", "initial_problems"]
+__all__ = ["initial_state", "initial_problems", "simulation_initial_states"]
 
 TOL = 1e-9
 
@@ -155,3 +155,26 @@ def initial_state(problem, initial: dict, **kw):
     if problems:
         raise InputError(problems)
     return x
+
+
+def simulation_initial_states(study, equations, compile_problem, base=None):
+    """({simulation name: {"problem", "x0"}}, [Problem]) for every simulation of a study: the
+    initial state of each solved on its own problem, each problem located at
+    ``simulations[i].initial`` of the study file. ``compile_problem(parameters, runtime)`` compiles
+    the equations at ``parameters`` keeping the names in ``runtime`` as runtime inputs; ``base`` is
+    the problem at the study's values. The parameters simulations set for themselves stay runtime
+    inputs of one compiled problem (``with_parameters`` per simulation, no compilation per set).
+    `nhstudy run` and `nhstudy validate` both use it, so an inconsistent initial velocity reads the
+    same in both."""
+    values = study.model.parameter_values
+    base = base if base is not None else compile_problem(values, ())
+    runtime = tuple(sorted({k for spec in study.simulations for k in spec.parameters}))
+    shared = compile_problem(values, runtime) if runtime else base
+    states, issues = {}, []
+    for i, spec in enumerate(study.simulations):
+        p = shared.with_parameters(spec.parameters) if spec.parameters else base
+        x0, found = initial_problems(p, spec.initial, project=spec.project, file=study.path,
+                                     where=f"simulations[{i}].initial", line=spec.line)
+        issues += found
+        states[spec.name] = {"problem": p, "x0": x0}
+    return states, issues
