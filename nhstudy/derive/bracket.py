@@ -66,6 +66,7 @@ import sympy as sp
 from ..expr import TIME, parse, to_text
 from .common import elimination_subs, parameter_subs, reduce_model, tidy
 from .equations import Equations
+from .zero import numerically_zero
 
 __all__ = ["BracketStructure", "bracket_structure", "poisson_bracket", "nonholonomic_bracket",
            "jacobi_defect", "random_admissible_states", "calculate_bracket"]
@@ -87,11 +88,15 @@ def _small(expr, limit: int = 40):
 
 def _compact(expr):
     """The smallest of expr, together(expr) and (for small ones) cancel(expr); full simplification
-    only when tiny.  (cancel multiplies out and makes the disc's accelerations larger.)"""
+    only when tiny, nothing past 400 operations (the rolling coin's field has entries of 3800:
+    together took 5 s of its 6, and the compiled code does not need it).  (cancel multiplies out
+    and makes the disc's accelerations larger.)"""
     expr = sp.sympify(expr)
     ops = sp.count_ops(expr)
     if ops <= 30:
         return tidy(expr, 30)
+    if ops > 400:
+        return expr
     options = [expr, sp.together(expr)]
     if ops <= 150:
         options.append(sp.cancel(expr))
@@ -276,7 +281,7 @@ def _build(model) -> BracketStructure:
         S = Amat[:m, m:]
         if not Amat[m:, m:].is_zero_matrix:  # pragma: no cover - structural, see the docstring
             raise AssertionError("the [tau*phi, tau*phi] block of A must vanish")
-        if sp.simplify(S.det()) == 0:
+        if numerically_zero(S.det(), getattr(model, "parameter_values", None)).zero:
             raise NotApplicable(f"the constraint rows {', '.join(red.names)} are dependent: "
                                 f"A K^-1 A^T is singular, so the matrix A of (2.31) has no inverse")
         Sinv = _inverse(S)
@@ -312,11 +317,14 @@ def _inverse(M: sp.Matrix) -> sp.Matrix:
         blocks.append(sorted(comp))
     out = sp.zeros(n, n)
     for comp in blocks:
+        # adjugate over determinant (Berkowitz: division free): sympy's Gauss–Jordan inverse runs
+        # dotprodsimp on every pivot, 41 s of the rolling coin's 48 s for its 2 x 2 A K^-1 A^T
         sub = M.extract(comp, comp)
-        inv = sub.inv() if len(comp) <= 3 else sub.inv(method="LU")
+        det = _small(sub.det(method="berkowitz"), 200)
+        adj = sub.adjugate(method="berkowitz")
         for a, i in enumerate(comp):
             for b, j in enumerate(comp):
-                out[i, j] = _small(inv[a, b], 200)
+                out[i, j] = _small(adj[a, b] / det, 200)
     return out
 
 
