@@ -210,6 +210,11 @@ from .report.cli_report import report as _report  # noqa: E402
 
 main.add_command(_report)
 
+# `nhstudy cache info|clear`
+from .cache.cli import cache as _cache  # noqa: E402
+
+main.add_command(_cache)
+
 # `nhstudy grade` and `nhstudy handout` (issue 9, teaching assignments)
 from .grading.cli import grade as _grade, handout as _handout  # noqa: E402
 

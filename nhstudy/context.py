@@ -28,3 +28,4 @@ class StudyContext:
     log: Callable[[str], None] = lambda message: None
     seed: int = 20261212            # for every random admissible state, so runs are reproducible
     draw: bool = True               # figures are drawn only when a report format shows them
+    stages: Any = None              # nhstudy.cache.stages.StageCache of the run (None: nothing reused)

@@ -183,7 +183,7 @@ def _energy_growth(t, err):
 def _simulate_all(ctx, progress, staging: Path):
     from .checks import balance_note, constraint_drift, energy_drift, explicit_time
     from .plots import comparison_figure, simulation_figures
-    from .simulate import integrate
+    from .simulate import SimResult, integrate
     study = ctx.study
     records, checks, series = {}, [], {}
     figure_seconds = [0.0]
@@ -192,17 +192,30 @@ def _simulate_all(ctx, progress, staging: Path):
     for spec in study.simulations:
         problem = ctx.simulations[spec.name]["problem"]
         x0 = ctx.simulations[spec.name]["x0"]
-        progress.log(f"simulating {spec.name} ({spec.method}, t_end = {spec.t_end:g})")
-        res = integrate(problem, spec, x0, progress=progress.bar(spec.name))
-        with np.errstate(all="ignore"):       # a motion that blew up: its figures are not finite, and say so
-            drift, E, err = energy_drift(problem, res)
-            cd, pos, vel = constraint_drift(problem, res)
-            lam = _multipliers(problem, res)
+
+        def compute(problem=problem, spec=spec, x0=x0):
+            progress.log(f"simulating {spec.name} ({spec.method}, t_end = {spec.t_end:g})")
+            res = integrate(problem, spec, x0, progress=progress.bar(spec.name))
+            with np.errstate(all="ignore"):   # a motion that blew up: its figures are not finite, and say so
+                drift, E, err = energy_drift(problem, res)
+                cd, pos, vel = constraint_drift(problem, res)
+                lam = _multipliers(problem, res)
+            return {"result": res.to_data(), "drift": drift, "E": E, "err": err, "cd": cd, "pos": pos,
+                    "vel": vel, "lam": lam}
+
+        data, hit = ctx.stages.get("simulation", spec.name, compute, spec=spec, x0=x0, problem=repr(problem),
+                                   keep=lambda d: not d["result"]["extra"].get("wall_limited"))
+        if hit:
+            progress.log(f"simulation {spec.name} ({spec.method}, t_end = {spec.t_end:g}): reused from the cache")
+        res = SimResult.from_data(data["result"])
+        drift, E, err, cd, pos, vel, lam = (data[k] for k in ("drift", "E", "err", "cd", "pos", "vel", "lam"))
         rel_csv = f"simulations/{spec.name}.csv"
         _write_csv(staging / rel_csv, problem, res, E, err, pos, vel, lam)
         t_fig = time.perf_counter()
         if ctx.draw:
-            ctx.figures.extend(simulation_figures(staging, spec.name, problem, res, err, pos, vel, lam))
+            ctx.figures.extend(ctx.stages.figures(
+                "simulation", spec.name, lambda: simulation_figures(staging, spec.name, problem, res, err, pos, vel, lam),
+                staging, data=ctx.stages.key("simulation", spec.name)))
         figure_seconds[0] += time.perf_counter() - t_fig
         rec = {"status": res.status, "method": res.method, "nfev": res.nfev, "njev": res.njev,
                "nsteps": res.nsteps, "wall_s": round(res.wall_s, 4), "t_end": spec.t_end,
@@ -238,67 +251,100 @@ def _simulate_all(ctx, progress, staging: Path):
             progress.log(f"  {spec.name}: energy drift {drift:.3g}, constraint drift {cd['max']:.3g}, "
                          f"nfev {res.nfev}")
     if len(series) >= 2 and ctx.draw:
-        ctx.figures.extend(comparison_figure(staging, series))
+        ctx.figures.extend(ctx.stages.figures("comparison", "energy", lambda: comparison_figure(staging, series),
+                                              staging, data=ctx.stages.keys_of("simulation")))
     return records, checks, timed, figure_seconds[0]
 
 
 def _solutions(ctx, progress, staging):
     from .plots import solution_figure
+    from .simulate import SimResult
+    study = ctx.study
+    out = {}
+    closed = {}          # the closed-form accelerations, derived once, on the first solution not reused
+    for spec in study.solutions:
+        data, hit = ctx.stages.get("solution", spec.name, lambda spec=spec: _solution(ctx, spec, progress, closed),
+                                   spec=spec, keep=lambda d: not d["volatile"])
+        rec = data["record"]
+        res = SimResult.from_data(data["result"])
+        out[spec.name] = rec
+        if ctx.draw:
+            ctx.figures.extend(ctx.stages.figures("solution", spec.name,
+                                                  lambda: solution_figure(staging, spec.name, res, data["err"]),
+                                                  staging, data=ctx.stages.key("solution", spec.name)))
+        progress.log(f"  {spec.name}: symbolic residual {rec['symbolic_residual']}, max error {data['max_err']:.3g}"
+                     + (f" ({res.status}: {res.message})" if res.status != "ok" else "")
+                     + (" (reused from the cache)" if hit else ""))
+    return out
+
+
+def _closed_form_accelerations(ctx, closed):
+    """(accelerations or None, the reason they are late or None), derived once per run."""
+    if "acc" not in closed:
+        from .derive import calculate_accelerations
+        from .derive.closed_form import closed_form_gate
+        closed["acc"], closed["late"] = None, None
+        if closed_form_gate(ctx.derivation.primary) is None:
+            try:
+                with time_limit(stage_seconds(), "the closed-form accelerations", stage=True):
+                    closed["acc"] = calculate_accelerations(ctx.derivation.primary)
+            except StageTimeout as exc:
+                closed["late"] = str(exc)
+    return closed["acc"], closed["late"]
+
+
+def _solution(ctx, spec, progress, closed) -> dict:
+    """One closed-form solution: its symbolic residual and its simulation against the formula."""
     from .simulate import integrate
     from .simulate.initial import initial_problems
     from .solutions import closed_form_state, solution_error, symbolic_residual
     from .study import SimulationSpec
-    study, problem = ctx.study, ctx.problem
-    out = {}
-    acc, late = None, None
-    if study.solutions:
-        from .derive import calculate_accelerations
-        from .derive.closed_form import closed_form_gate
-        if closed_form_gate(ctx.derivation.primary) is None:
-            try:
-                with time_limit(stage_seconds(), "the closed-form accelerations", stage=True):
-                    acc = calculate_accelerations(ctx.derivation.primary)
-            except StageTimeout as exc:
-                late = str(exc)
-    for spec in study.solutions:
-        progress.log(f"solution {spec.name}: substituting into the equations")
-        try:
-            if late:
-                raise StageTimeout(late)
-            with time_limit(stage_seconds(), f"the symbolic residual of {spec.name}", stage=True):
-                sym_rec = symbolic_residual(ctx.derivation.primary, spec, acc)
-        except StageTimeout as exc:
-            sym_rec = {"symbolic_residual": "undetermined", "entries": {}, "at_constants": None, "holds_for": None,
-                       "general_residual": None,
-                       "note": f"the equations of motion are checked against the simulation only: {exc}"}
-        x0 = closed_form_state(problem, spec, [0.0])[0]
-        init = dict(zip(problem.state_names, x0))
-        _, issues = initial_problems(problem, init)
-        sim = SimulationSpec(name=f"solution_{spec.name}", initial=init, t_end=spec.t_end, method=spec.method,
-                             rtol=spec.rtol, atol=spec.atol, samples=spec.samples)
-        res = integrate(problem, sim, x0)
-        max_err, ref, err = solution_error(problem, spec, res)
-        rec = {"symbolic_residual": sym_rec["symbolic_residual"], "residual_entries": sym_rec["entries"],
-               "residual_at_constants": sym_rec["at_constants"], "max_error": _finite(max_err),
-               "t_end": spec.t_end, "method": spec.method, "status": res.status, "nfev": res.nfev,
-               "constants": dict(spec.constants), "expr": {k: to_text(v) for k, v in spec.expr.items()},
-               "initial": {k: float(v) for k, v in init.items()}, "holds_for": sym_rec["holds_for"],
-               "general_residual": sym_rec["general_residual"], "description": spec.description}
-        if "note" in sym_rec:
-            rec["note"] = sym_rec["note"]
-        if issues:
-            rec["initial_note"] = "; ".join(p.message for p in issues)
-        if res.status != "ok":
-            rec["message"] = res.message
-        out[spec.name] = rec
-        if ctx.draw:
-            ctx.figures.extend(solution_figure(staging, spec.name, res, err))
-        progress.log(f"  {spec.name}: symbolic residual {rec['symbolic_residual']}, max error {max_err:.3g}"
-                     + (f" ({res.status}: {res.message})" if res.status != "ok" else ""))
-    return out
+    problem = ctx.problem
+    progress.log(f"solution {spec.name}: substituting into the equations")
+    volatile = False         # stopped by a time limit: depends on the machine, not stored
+    try:
+        acc, late = _closed_form_accelerations(ctx, closed)
+        if late:
+            raise StageTimeout(late)
+        with time_limit(stage_seconds(), f"the symbolic residual of {spec.name}", stage=True):
+            sym_rec = symbolic_residual(ctx.derivation.primary, spec, acc)
+    except StageTimeout as exc:
+        volatile = True
+        sym_rec = {"symbolic_residual": "undetermined", "entries": {}, "at_constants": None, "holds_for": None,
+                   "general_residual": None,
+                   "note": f"the equations of motion are checked against the simulation only: {exc}"}
+    x0 = closed_form_state(problem, spec, [0.0])[0]
+    init = dict(zip(problem.state_names, x0))
+    _, issues = initial_problems(problem, init)
+    sim = SimulationSpec(name=f"solution_{spec.name}", initial=init, t_end=spec.t_end, method=spec.method,
+                         rtol=spec.rtol, atol=spec.atol, samples=spec.samples)
+    res = integrate(problem, sim, x0)
+    max_err, ref, err = solution_error(problem, spec, res)
+    rec = {"symbolic_residual": sym_rec["symbolic_residual"], "residual_entries": sym_rec["entries"],
+           "residual_at_constants": sym_rec["at_constants"], "max_error": _finite(max_err),
+           "t_end": spec.t_end, "method": spec.method, "status": res.status, "nfev": res.nfev,
+           "constants": dict(spec.constants), "expr": {k: to_text(v) for k, v in spec.expr.items()},
+           "initial": {k: float(v) for k, v in init.items()}, "holds_for": sym_rec["holds_for"],
+           "general_residual": sym_rec["general_residual"], "description": spec.description}
+    if "note" in sym_rec:
+        rec["note"] = sym_rec["note"]
+    if issues:
+        rec["initial_note"] = "; ".join(p.message for p in issues)
+    if res.status != "ok":
+        rec["message"] = res.message
+    # past a time limit or the symbolic budget ("not decided"): depends on the machine, not stored
+    volatile = volatile or bool(res.extra.get("wall_limited")) or sym_rec["symbolic_residual"] == "not decided"
+    return {"record": rec, "result": res.to_data(), "err": err, "max_err": max_err, "volatile": volatile}
 
 
-def _agreement(ctx):
+def _agreement_reference(ctx):
+    """The state the random admissible states of the formulation comparison are drawn around."""
+    if ctx.study.simulations:
+        return np.asarray(ctx.simulations[ctx.study.simulations[0].name]["x0"], dtype=float)
+    return np.concatenate((np.full(ctx.problem.n, 0.5), np.zeros(ctx.problem.n)))
+
+
+def _agreement(ctx, x_ref):
     from .checks import formulation_agreement, random_admissible_states
     der = ctx.derivation
     out = {}
@@ -318,10 +364,6 @@ def _agreement(ctx):
         if "lagrange_dalembert" in out:
             out["lagrange_dalembert"]["max_disagreement"] = 0.0
         return out, None
-    if ctx.study.simulations:
-        x_ref = ctx.simulations[ctx.study.simulations[0].name]["x0"]
-    else:
-        x_ref = np.concatenate((np.full(ctx.problem.n, 0.5), np.zeros(ctx.problem.n)))
     states = random_admissible_states(ctx.problem, x_ref, 8, ctx.seed)
     dis = formulation_agreement(problems, states)
     for name, v in dis.items():
@@ -334,6 +376,7 @@ def _agreement(ctx):
 def _prepare(study, progress):
     """Derive, compile and solve every initial state; InputError (exit 2) before any work is written."""
     from .cache import cached_derive
+    from .cache.stages import StageCache
     from .simulate.initial import simulation_initial_states
     timings = {}
     t0 = time.perf_counter()
@@ -345,7 +388,7 @@ def _prepare(study, progress):
     values = study.model.parameter_values
     problem = _compile(der.primary, values)
     ctx = StudyContext(study=study, model=study.model, derivation=der, problem=problem,
-                       problems={"lagrange_dalembert": problem}, log=progress.log)
+                       problems={"lagrange_dalembert": problem}, log=progress.log, stages=StageCache(study))
     states, issues = simulation_initial_states(
         study, der.primary, lambda params, runtime: _compile(der.primary, params, runtime=runtime), problem)
     ctx.simulations.update(states)
@@ -390,6 +433,7 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
         release(staging)
         raise
     outcome.out_dir = out_dir
+    _evict_cache()
     from .summary import summary_lines
     lines = summary_lines(outcome.results, out_dir, outcome.files, outcome.exit_code)
     if quiet:      # CI: silent when all is well; what failed, and where to look, when not
@@ -415,7 +459,12 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
     timings["solutions"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     progress.log("comparing the formulations at random admissible states")
-    forms, agreement = _agreement(ctx)
+    x_ref = _agreement_reference(ctx)
+    (forms, agreement), hit = ctx.stages.get(
+        "formulations", "all", lambda: _agreement(ctx, x_ref), formulations=study.formulations,
+        status=ctx.derivation.status, x_ref=x_ref, seed=ctx.seed)
+    if hit:
+        progress.log("  the comparison reused from the cache")
     timings["formulations"] = time.perf_counter() - t0
     records, section_errors = {}, {}
     symmetries = None
@@ -424,11 +473,14 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         progress.log("verifying the declared symmetries and invariants")
         try:
             with time_limit(stage_seconds(), "verifying the symmetries and invariants", stage=True):
-                symmetries = symmetries_record(study)
+                symmetries, hit = ctx.stages.get("symmetries", "all", lambda: symmetries_record(study),
+                                                 equilibria=study.equilibria)
         except (Exception, StageTimeout) as exc:  # noqa: BLE001 - keep the work done so far; the run exits 1
             section_errors["symmetries"] = _where(exc)
             progress.log(f"symmetries FAILED: {section_errors['symmetries']}")
         else:
+            if hit:
+                progress.log("  reused from the cache")
             for name, rec in symmetries["symmetries"].items():
                 if not rec["verified"]:
                     word = "FAILED" if rec["asserted"] else "does not hold at the study's parameter values"
@@ -497,6 +549,9 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
     passed = all(c["passed"] is not False for c in checks)
 
     der = ctx.derivation
+    (derivation, blocks), _ = ctx.stages.get(
+        "equations", "all", lambda: (derivation_record(der), latex_blocks(der, max_ops=MAX_OPS)),
+        formulations=study.formulations, status=der.status, max_ops=MAX_OPS)
     files = [{"role": "study", "path": study.path, "sha256": study.sha256},
              {"role": "system", "path": os.path.normpath(study.model.path), "sha256": study.model.sha256}]
     results = {
@@ -504,15 +559,16 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         "study": {"title": study.title, "file": study.path, "sha256": study.sha256, "name": study.name},
         "provenance": {"command": command or f"nhstudy run {study.path}", "started": started,
                        "timings": {k: round(v, 4) for k, v in timings.items()}, "versions": _versions(),
-                       "files": files, "seed": ctx.seed, "backend": repr(ctx.problem)},
+                       "files": files, "seed": ctx.seed, "backend": repr(ctx.problem),
+                       "reused": ctx.stages.record()},
         "system": _system_record(study.model, der),
         "parameters": study.model.parameter_values,
         "passed": passed,
         "checks": checks,
         "constraints": {k: v for k, v in der.constraints.items() if not k.startswith("__")},
         "formulations": forms,
-        "equations": write_equation_files(latex_blocks(der, max_ops=MAX_OPS), staging, MAX_OPS, MAX_LATEX, MAX_TEXT),
-        "derivation": derivation_record(der),
+        "equations": write_equation_files(blocks, staging, MAX_OPS, MAX_LATEX, MAX_TEXT),
+        "derivation": derivation,
         "simulations": sims,
         "solutions": sols,
     }
@@ -540,6 +596,9 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         if comp.regressed:
             exit_code = EXIT_FAILED
             progress.log("regression against the baseline")
+    reused = ctx.stages.summary()
+    if reused:
+        progress.log(reused)
     text = json.dumps(_jsonable(results), indent=2, allow_nan=False)    # fails early on a bad record
     written, report_s = {}, {}
     for fmt in ("html", "pdf"):
@@ -556,6 +615,14 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
     (staging / "results.json").write_text(text + "\n", encoding="utf-8")
     files = [Path(written[f]).name for f in ("html", "pdf") if f in written] + ["results.json"]
     return RunOutcome(exit_code, staging, results, files)
+
+
+def _evict_cache():
+    """Keep the cache within NHSTUDY_CACHE_MAX (least recently used entries first)."""
+    from .cache import cache_dir, enabled
+    from .cache.store import evict
+    if enabled():
+        evict(cache_dir())
 
 
 def _sweeps(ctx, progress, records, section_errors):

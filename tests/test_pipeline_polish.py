@@ -172,6 +172,7 @@ def test_an_undetermined_must_hold_claim_fails_the_run(tmp_path, monkeypatch, mu
         raise RuntimeError("no way to decide")
 
     monkeypatch.setattr(rate, "check", cannot)
+    monkeypatch.setenv("NHSTUDY_NO_CACHE", "1")      # a patched check: its result must not be stored
     p = tmp_path / "s.yaml"
     p.write_text(MUST.format(system=ROOT / "systems" / "knife_edge.yaml", must=must))
     out = run_study(str(p), out_dir=tmp_path / "out", formats=["json"], quiet=True)

@@ -151,6 +151,7 @@ def test_atomic_output_directory(tmp_path, monkeypatch):
         raise RuntimeError("disk full while drawing")
 
     monkeypatch.setattr(nhstudy.plots, "simulation_figures", broken)
+    monkeypatch.setenv("NHSTUDY_NO_CACHE", "1")       # drawn, not copied from the cache
     failed = run(study, "--out", out, "--quiet", "--format", "json,html")   # a bug: exit 3, one line, no traceback
     assert failed.exit_code == 3 and "internal error: RuntimeError: disk full while drawing" in failed.output
     assert "Traceback" not in failed.output

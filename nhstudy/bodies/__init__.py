@@ -12,10 +12,10 @@ derivation uses to form the equations without differentiating T.
 from __future__ import annotations
 
 from .elements import MassElement
-from .generate import Generated, generate
 from .spec import BODY_KEYS, BodiesSpec, parse_bodies
 
-__all__ = ["BODY_KEYS", "BodiesSpec", "Generated", "MassElement", "parse_bodies", "generate", "build"]
+__all__ = ["BODY_KEYS", "BodiesSpec", "MassElement", "parse_bodies", "build"]   # generate: nhstudy.bodies.generate
+
 
 
 def build(data, P, expr, coordinates, parameter_values: dict):
@@ -25,4 +25,5 @@ def build(data, P, expr, coordinates, parameter_values: dict):
     spec = parse_bodies(data, P, expr, coordinates, tuple(parameter_values))
     if spec is None or len(P.items) > before:
         return spec, None
+    from .generate import generate
     return spec, generate(spec, tuple(coordinates), parameter_values, P)

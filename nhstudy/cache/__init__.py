@@ -35,7 +35,7 @@ from .codec import CodecError, Unstorable, decode, encode
 from .derivation import derivation_from_payload, derivation_payload
 from .store import FORMAT, read_entry, stats, write_entry
 
-__all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "derive_key", "stats",
+__all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "lookup", "derive_key", "stats",
            "enabled", "code_fingerprint", "FORMAT"]
 
 # the code a cached result depends on: a change to any of these files invalidates every entry
@@ -135,8 +135,14 @@ def cached_result(kind: str, compute, *, code=(), **fields):
     this code exists: the derivation code above plus the package folders or files named in ``code``
     (e.g. ``("claims", "equilibria", "grading")``) that the result also depends on. The result must
     be data the codec stores (nhstudy.cache.codec); otherwise it is computed every time."""
+    return lookup(kind, compute, code=code, **fields)[0]
+
+
+def lookup(kind: str, compute, *, code=(), keep=None, **fields):
+    """(``cached_result(...)``, how: "hit" from the cache, "stored" computed and written, "unstored"
+    computed and not written: not storable, or ``keep(result)`` false, or the cache off)."""
     if not enabled():
-        return compute()
+        return compute(), "unstored"
     inputs = _inputs(kind, extra_code=code_fingerprint(code) if code else None, **fields)
     payload = read_entry(cache_dir(), kind, inputs)
     if payload is not None:
@@ -147,14 +153,17 @@ def cached_result(kind: str, compute, *, code=(), **fields):
         else:
             if isinstance(payload, dict):
                 stats[f"{kind}_hit"] += 1
-                return hit
+                return hit, "hit"
             stats["corrupt"] += 1
     stats[f"{kind}_miss"] += 1
     result = compute()
+    if keep is not None and not keep(result):
+        stats["not_stored"] += 1
+        return result, "unstored"
     try:
         doc, table = encode(result)
     except Unstorable:
         stats["unstorable"] += 1
-        return result
-    write_entry(cache_dir(), kind, inputs, {"value": doc, "expressions": table})
-    return result
+        return result, "unstored"
+    written = write_entry(cache_dir(), kind, inputs, {"value": doc, "expressions": table})
+    return result, "stored" if written else "unstored"

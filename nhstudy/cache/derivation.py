@@ -40,6 +40,12 @@ class _Extra(dict):
         value = self["bracket"] = bracket_structure(self._model)
         return value
 
+    def __contains__(self, key):         # there, as it was in the derivation (built when read)
+        return key == "bracket" or super().__contains__(key)
+
+    def get(self, key, default=None):
+        return self[key] if key in self else default
+
 
 def derivation_payload(der) -> dict:
     """The derivation as JSON-able data (Unstorable if some part of it is not data)."""

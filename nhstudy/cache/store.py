@@ -18,15 +18,22 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import stat
 import tempfile
+import time
 from collections import Counter
 from pathlib import Path
 
-__all__ = ["read_entry", "write_entry", "entry_path", "key_of", "MAX_ENTRY_BYTES", "FORMAT", "stats"]
+__all__ = ["read_entry", "write_entry", "entry_path", "key_of", "MAX_ENTRY_BYTES", "FORMAT", "stats",
+           "DEFAULT_MAX_BYTES", "max_bytes", "parse_size", "entries", "evict", "clear"]
 
 FORMAT = 2
 MAX_ENTRY_BYTES = 256_000_000
+DEFAULT_MAX_BYTES = 2 * 1024 ** 3      # NHSTUDY_CACHE_MAX: the whole cache, least recently used evicted
+_ENTRY = re.compile(r"^([a-z_]{1,40})-([0-9a-f]{64})\.json$")
+_UNITS = {"": 1, "b": 1, "k": 1000, "kb": 1000, "m": 1000 ** 2, "mb": 1000 ** 2, "g": 1000 ** 3, "gb": 1000 ** 3,
+          "kib": 1024, "mib": 1024 ** 2, "gib": 1024 ** 3, "tib": 1024 ** 4, "t": 1000 ** 4, "tb": 1000 ** 4}
 stats: Counter = Counter()
 
 
@@ -67,6 +74,7 @@ def read_entry(directory: Path, kind: str, inputs: dict):
         payload = entry.get("payload")
         if hashlib.sha256(_canonical(payload).encode()).hexdigest() != entry.get("payload_sha256"):
             raise ValueError("the payload does not have its digest")
+        _touch(path)
         return payload
     except (ValueError, TypeError, RecursionError, UnicodeDecodeError, OSError, MemoryError):
         stats["corrupt"] += 1
@@ -101,3 +109,94 @@ def write_entry(directory: Path, kind: str, inputs: dict, payload) -> bool:
     except OSError:     # read-only or full disk: the cache is an optimisation, never a failure
         stats["write_error"] += 1
         return False
+
+
+# -- size limit: least recently used entries go first ------------------------------------------------
+def _touch(path: Path) -> None:
+    """Mark an entry used (its modification time is its last use: access times are often not kept)."""
+    try:
+        os.utime(path)
+    except OSError:
+        pass
+
+
+def parse_size(text: str) -> int:
+    """Bytes of a size such as ``2GiB``, ``500M`` or ``1000000``; ValueError otherwise."""
+    m = re.fullmatch(r"\s*([0-9]+(?:\.[0-9]+)?)\s*([A-Za-z]*)\s*", str(text))
+    if not m or m.group(2).lower() not in _UNITS:
+        raise ValueError(f"found {text!r}; expected a size such as 2GiB, 500MB or a number of bytes")
+    return int(float(m.group(1)) * _UNITS[m.group(2).lower()])
+
+
+def max_bytes() -> int:
+    """The cache's size limit: ``$NHSTUDY_CACHE_MAX`` or 2 GiB (a value that is not a size: the
+    default, and ``stats["bad_limit"]`` counts it)."""
+    raw = os.environ.get("NHSTUDY_CACHE_MAX", "").strip()
+    if not raw:
+        return DEFAULT_MAX_BYTES
+    try:
+        return parse_size(raw)
+    except ValueError:
+        stats["bad_limit"] += 1
+        return DEFAULT_MAX_BYTES
+
+
+def entries(directory: Path) -> list:
+    """[(path, kind, size, last used)] of the cache's entries (files of any other name are not ours)."""
+    out = []
+    try:
+        with os.scandir(directory) as it:
+            for e in it:
+                m = _ENTRY.match(e.name)
+                if m and e.is_file(follow_symlinks=False):
+                    try:
+                        st = e.stat(follow_symlinks=False)
+                    except OSError:
+                        continue
+                    out.append((Path(e.path), m.group(1), st.st_size, st.st_mtime))
+    except (FileNotFoundError, NotADirectoryError):
+        return []
+    return out
+
+
+def evict(directory: Path, limit: int | None = None) -> int:
+    """Remove least recently used entries until the cache is within ``limit`` bytes (default
+    ``max_bytes()``), and temporary files of writes that never finished (older than an hour).
+    Returns the number of entries removed."""
+    limit = max_bytes() if limit is None else limit
+    directory = Path(directory)
+    try:
+        for e in os.scandir(directory):
+            if e.name.startswith(".tmp-") and e.is_file(follow_symlinks=False) \
+                    and time.time() - e.stat(follow_symlinks=False).st_mtime > 3600:
+                Path(e.path).unlink(missing_ok=True)
+    except OSError:
+        pass
+    found = sorted(entries(directory), key=lambda e: e[3])
+    total = sum(e[2] for e in found)
+    removed = 0
+    for path, _, size, _ in found:
+        if total <= limit:
+            break
+        try:
+            path.unlink()
+        except OSError:
+            continue
+        total -= size
+        removed += 1
+    stats["evicted"] += removed
+    return removed
+
+
+def clear(directory: Path, kind: str | None = None) -> tuple:
+    """Remove every entry (of ``kind``); (entries removed, bytes freed)."""
+    n = freed = 0
+    for path, k, size, _ in entries(directory):
+        if kind is None or k == kind:
+            try:
+                path.unlink()
+            except OSError:
+                continue
+            n += 1
+            freed += size
+    return n, freed

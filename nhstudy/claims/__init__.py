@@ -243,49 +243,62 @@ def _per_branch(kind, spec, env, assume, rec):
     return rec
 
 
-def check_claims(parsed, env, log=lambda m: None) -> list:
+def check_claims(parsed, env, log=lambda m: None, stage=None) -> list:
+    """The records of the claims ``parsed`` in ``env``. ``stage(item, compute)`` -> (result, reused)
+    may supply a claim's result from the stage cache (nhstudy.cache.stages); ``compute()`` returns
+    {"record", "timed_out"}."""
     records = []
     for entry in parsed:
-        item, kind, spec, assume = entry
-        readings = getattr(entry, "readings", ())
-        unreadable = getattr(entry, "unreadable", None)
-        t0 = time.perf_counter()
-        try:
-            with time_limit(stage_seconds(), f"checking the claim {brief(item.get('name'))}", stage=True):
-                if unreadable is not None:
-                    rec = {"verdict": "undetermined", "measured": None, "detail": ""}
-                    if kind is rate:
-                        rec["printed_evidence"] = parity.rate_parity_evidence(spec, env, assume)
-                else:
-                    rec = _per_branch(kind, spec, env, assume, _check(kind, spec, env, assume))
-                if readings and (unreadable is not None or rec.get("verdict") != "confirmed"):
-                    results = [_per_branch(kind, r.spec, env, assume, _check(kind, r.spec, env, assume))
-                               for r in readings]
-                    rec = reading.decide(rec, readings, results, unreadable)
-        except StageTimeout as exc:
-            rec = {"verdict": "undetermined", "measured": None,
-                   "detail": f"the check could not be completed: {exc} (the time limit of one claim, --time-limit)"}
-        except Exception as exc:   # a claim that cannot be checked is undetermined, never a crash
-            rec = {"verdict": "undetermined", "measured": None,
-                   "detail": f"the check could not be completed: {type(exc).__name__}: {exc}"}
-        must = bool(item.get("must_hold", False))
-        out = {"name": item["name"], "kind": kind.KEY, "verdict": rec.pop("verdict"),
-               "measured": rec.pop("measured", None), "detail": rec.pop("detail", ""),
-               "source": item.get("source", ""), "difference": rec.pop("difference", None),
-               "must_hold": must}
-        if item.get("note"):
-            out["note"] = item["note"]
-        if assume:
-            out["assume"] = {k.name: str(v) for k, v in assume.items()}
-        rec.pop("wrong_entries", None)
-        out.update(rec)
-        out.setdefault("typo", False)
-        out["failed"] = bool(must) and out["verdict"] != "confirmed"
-        out["seconds"] = round(time.perf_counter() - t0, 3)
-        log(f"claim {out['name']}: {out.get('verdict_text') or out['verdict']}")
+        def compute(entry=entry):
+            return _check_one(entry, env)
+        got, hit = stage(entry[0], compute) if stage is not None else (compute(), False)
+        out = dict(got["record"])
+        log(f"claim {out['name']}: {out.get('verdict_text') or out['verdict']}" + (" (reused)" if hit else ""))
         records.append(out)
     _traces(parsed, records)
     return records
+
+
+def _check_one(entry, env) -> dict:
+    item, kind, spec, assume = entry
+    readings = getattr(entry, "readings", ())
+    unreadable = getattr(entry, "unreadable", None)
+    t0 = time.perf_counter()
+    timed_out = False
+    try:
+        with time_limit(stage_seconds(), f"checking the claim {brief(item.get('name'))}", stage=True):
+            if unreadable is not None:
+                rec = {"verdict": "undetermined", "measured": None, "detail": ""}
+                if kind is rate:
+                    rec["printed_evidence"] = parity.rate_parity_evidence(spec, env, assume)
+            else:
+                rec = _per_branch(kind, spec, env, assume, _check(kind, spec, env, assume))
+            if readings and (unreadable is not None or rec.get("verdict") != "confirmed"):
+                results = [_per_branch(kind, r.spec, env, assume, _check(kind, r.spec, env, assume))
+                           for r in readings]
+                rec = reading.decide(rec, readings, results, unreadable)
+    except StageTimeout as exc:
+        timed_out = True
+        rec = {"verdict": "undetermined", "measured": None,
+               "detail": f"the check could not be completed: {exc} (the time limit of one claim, --time-limit)"}
+    except Exception as exc:   # a claim that cannot be checked is undetermined, never a crash
+        rec = {"verdict": "undetermined", "measured": None,
+               "detail": f"the check could not be completed: {type(exc).__name__}: {exc}"}
+    must = bool(item.get("must_hold", False))
+    out = {"name": item["name"], "kind": kind.KEY, "verdict": rec.pop("verdict"),
+           "measured": rec.pop("measured", None), "detail": rec.pop("detail", ""),
+           "source": item.get("source", ""), "difference": rec.pop("difference", None),
+           "must_hold": must}
+    if item.get("note"):
+        out["note"] = item["note"]
+    if assume:
+        out["assume"] = {k.name: str(v) for k, v in assume.items()}
+    rec.pop("wrong_entries", None)
+    out.update(rec)
+    out.setdefault("typo", False)
+    out["failed"] = bool(must) and out["verdict"] != "confirmed"
+    out["seconds"] = round(time.perf_counter() - t0, 3)
+    return {"record": out, "timed_out": timed_out}
 
 
 def _step(name, r) -> str:
@@ -346,7 +359,27 @@ def run(ctx) -> list:
     env = Env(ctx.model, ctx.derivation, Names(ctx.model, defs, _equilibrium_names(container), _sweep_names(container)),
               problem=ctx.problem, equilibria=ctx.equilibria, seed=ctx.seed, simulations=ctx.simulations)
     env.sweeps = getattr(ctx, "sweeps", {}) or {}
-    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None))
+    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None), _stage(ctx, container))
+
+
+def _stage(ctx, container):
+    """``stage`` for check_claims from the run's stage cache: a claim's key is the claim itself and
+    everything claims read (definitions, the names they may use, the formulations derived, the
+    simulations' and equilibria entries' keys, the sweeps), so editing one claim re-checks it alone."""
+    stages = getattr(ctx, "stages", None)
+    if stages is None:
+        return None
+    from ..cache.stages import digest
+    upstream = {"simulation": stages.keys_of("simulation"), "equilibria": stages.keys_of("equilibria")}
+    context = digest({"definitions": container.get("definitions"), "equilibria": container.get("equilibria"),
+                      "sweeps": container.get("sweeps"), "formulations": ctx.study.formulations,
+                      "status": ctx.derivation.status, "seed": ctx.seed, "upstream": upstream})
+    depends = [(k, n) for k, names in upstream.items() for n in names]
+
+    def stage(item, compute):
+        return stages.get("claim", str(item.get("name")), compute, claim=item, context=context, depends=depends,
+                          keep=lambda got: not got["timed_out"])
+    return stage
 
 
 def check_model(model, claims, *, definitions=None, derivation=None, equilibria=None, seed=20261212,

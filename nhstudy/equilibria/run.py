@@ -64,18 +64,26 @@ def run(ctx) -> dict:
     """All entries of the study; records also go to ``ctx.equilibria`` and figures to ``ctx.figures``.
     Each entry has the stage time limit (``--time-limit``); one that exceeds it is recorded with the
     reason and the others still run."""
+    from ..cache.stages import digest, through, through_figures
     from ..derive.budget import StageTimeout, stage_seconds, time_limit
     out = {}
     for spec in _specs(ctx):
         ctx.log(f"equilibria: {spec.name}")
         try:
             with time_limit(stage_seconds(), f"the equilibria '{spec.name}'", stage=True):
-                rec = solve_entry(ctx.model, ctx.derivation.primary, spec, ctx.model.parameter_values)
+                rec, hit = through(getattr(ctx, "stages", None), "equilibria", spec.name,
+                                   lambda spec=spec: solve_entry(ctx.model, ctx.derivation.primary, spec,
+                                                                 ctx.model.parameter_values), spec=spec)
+            if hit:
+                ctx.log("  reused from the cache")
         except StageTimeout as exc:
             rec = _error_record(spec, f"{exc}; fewer family values, a better guess or a larger --time-limit")
         if ctx.out_dir is not None and spec.family is not None and getattr(ctx, "draw", True):
             from .plots import plot_family
-            ctx.figures.extend(plot_family(rec, spec.name, ctx.out_dir))
+            stages = getattr(ctx, "stages", None)
+            ctx.figures.extend(through_figures(stages, "equilibria", spec.name,
+                                               lambda rec=rec, spec=spec: plot_family(rec, spec.name, ctx.out_dir),
+                                               ctx.out_dir, data=digest(rec)))
         ctx.equilibria[spec.name] = rec
         out[spec.name] = rec
     return out

@@ -11,7 +11,7 @@ validated.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -44,6 +44,14 @@ class SimResult:
     @property
     def ok(self):
         return self.status == "ok"
+
+    def to_data(self) -> dict:
+        """The result as plain data (numbers, strings, arrays): what the stage cache stores."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    @classmethod
+    def from_data(cls, data: dict) -> "SimResult":
+        return cls(**{f.name: data[f.name] for f in fields(cls) if f.name in data})
 
 
 def _sample_times(t0, t1, samples):
@@ -107,6 +115,7 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
             if time.perf_counter() - started > wall_seconds:
                 status, message = "failed", (f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall "
                                              f"time, the limit of one simulation (--time-limit)")
+                extra["wall_limited"] = True      # depends on the machine: never reused from a cache
                 break
             with np.errstate(all="ignore"):
                 solver.step()
