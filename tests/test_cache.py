@@ -173,7 +173,10 @@ def test_every_formulation_round_trips_exactly(store, knife):
                 assert getattr(other, f.name) == getattr(eq, f.name), (name, f.name)
         assert {k: v for k, v in other.extra.items()} == {k: v for k, v in eq.extra.items() if k != "bracket"}
     assert again.status == first.status and again.constraints == first.constraints
-    # the bracket structure is an object, not data: rebuilt on first use
+    # the bracket structure is an object, not data: there as in the derivation, rebuilt on first use
+    from nhstudy.derive_record import derivation_record, latex_blocks
+    assert "bracket" in again.equations["bracket"].extra
+    assert latex_blocks(again) == latex_blocks(first) and derivation_record(again) == derivation_record(first)
     bs = again.equations["bracket"].extra["bracket"]
     assert bs.poisson("x", "dot(x)") == first.equations["bracket"].extra["bracket"].poisson("x", "dot(x)")
 
