@@ -37,6 +37,7 @@ verdict per branch.
 """
 from __future__ import annotations
 
+import json
 import time
 from pathlib import Path
 
@@ -375,10 +376,13 @@ def _stage(ctx, container):
                       "sweeps": container.get("sweeps"), "formulations": ctx.study.formulations,
                       "status": ctx.derivation.status, "seed": ctx.seed, "upstream": upstream})
     depends = [(k, n) for k, names in upstream.items() for n in names]
+    # sweeps are not cached stages: their results are deterministic in their entries, except points
+    # stopped by a time limit, which make the claims that may read them machine-dependent
+    timed_out_sweep = "timeout" in json.dumps(getattr(ctx, "sweeps", None) or {}, default=str)
 
     def stage(item, compute):
         return stages.get("claim", str(item.get("name")), compute, claim=item, context=context, depends=depends,
-                          keep=lambda got: not got["timed_out"])
+                          keep=lambda got: not got["timed_out"] and not timed_out_sweep)
     return stage
 
 
