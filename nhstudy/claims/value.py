@@ -133,14 +133,30 @@ def no_record(spec) -> dict:
 
 
 def _value(env, expr, state, parameters=None):
-    subs = dict(env.values)
-    subs.update({sym(k): sp.Float(v) for k, v in (parameters or {}).items()})
-    subs.update({sym(k): sp.Float(v) for k, v in state.items()})
-    v = sp.sympify(expr).xreplace(subs).evalf()
-    if v.free_symbols:
-        raise ValueError(f"names without a value at the point: {', '.join(sorted(s.name for s in v.free_symbols))}")
-    c = complex(v)
-    return c.real if abs(c.imag) < 1e-12 else float("nan")
+    return _evaluator(env, expr)(state, parameters)
+
+
+def _evaluator(env, expr):
+    """``(state, parameters) -> value`` of ``expr``: compiled once (numpy, complex arithmetic, so a
+    square root of a negative number is complex, not an error) and evaluated at every point; the
+    value is real, or NaN where it is not (imaginary part above 1e-12). Substituting and evaluating
+    symbolically at each of a family's points took 20 of the disc's 31 claim seconds."""
+    e = sp.sympify(expr)
+    free = sorted(e.free_symbols, key=lambda s: s.name)
+    f = sp.lambdify(free, e, modules=["numpy"])
+    base = {k: complex(v) for k, v in env.values.items()}
+
+    def at(state, parameters=None):
+        vals = dict(base)
+        vals.update({sym(k): complex(v) for k, v in (parameters or {}).items()})
+        vals.update({sym(k): complex(v) for k, v in state.items()})
+        missing = [s.name for s in free if s not in vals]
+        if missing:
+            raise ValueError(f"names without a value at the point: {', '.join(sorted(missing))}")
+        with np.errstate(all="ignore"):
+            c = complex(f(*[vals[s] for s in free]))
+        return c.real if abs(c.imag) < 1e-12 and np.isfinite(c.real) else float("nan")
+    return at
 
 
 def check(spec, env, assume):
@@ -166,12 +182,13 @@ def check(spec, env, assume):
     sweep_family = None
     if (getattr(env, "sweeps", None) or {}).get(spec["at"]) is not None:
         sweep_family = env.sweeps[spec["at"]].get("family_axis")
+    f_at, c_at = _evaluator(env, f), _evaluator(env, c)
     for p in pts:
         if sweep_family is not None:      # a sweep's change: the claim's expression is the family's value
             v = float(p["family_value"])
-            w = _value(env, c, {}, p.get("parameters"))
+            w = c_at({}, p.get("parameters"))
         else:
-            v, w = _value(env, f, p["state"], p.get("parameters")), _value(env, c, p["state"], p.get("parameters"))
+            v, w = f_at(p["state"], p.get("parameters")), c_at(p["state"], p.get("parameters"))
         vals.append(v)
         want.append(w)
         fam.append(p.get("family"))
