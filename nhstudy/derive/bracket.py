@@ -281,7 +281,7 @@ def _build(model) -> BracketStructure:
         S = Amat[:m, m:]
         if not Amat[m:, m:].is_zero_matrix:  # pragma: no cover - structural, see the docstring
             raise AssertionError("the [tau*phi, tau*phi] block of A must vanish")
-        if numerically_zero(S.det(), getattr(model, "parameter_values", None)).zero:
+        if numerically_zero(S.det(method="berkowitz"), getattr(model, "parameter_values", None)).zero:
             raise NotApplicable(f"the constraint rows {', '.join(red.names)} are dependent: "
                                 f"A K^-1 A^T is singular, so the matrix A of (2.31) has no inverse")
         Sinv = _inverse(S)
