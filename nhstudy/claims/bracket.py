@@ -41,6 +41,7 @@ def parse(ck):
 
 def check(spec, env, assume):
     from ..derive.bracket import bracket_structure
+    from ..derive.common import tidy
     bs = bracket_structure(env.model)
     f1, f2 = (env.expand(f, assume) for f in spec["f"])
     if spec["type"] == "nonholonomic":
@@ -52,7 +53,7 @@ def check(spec, env, assume):
         n = len(bs.q)
         g2 = bs.function(f2)
         tau_phi = sp.Matrix([sp.diff(g2, ui) for ui in bs.u] + [0] * n)
-        tool = sp.simplify((tau_phi.T * bs.hamiltonian_field(f1))[0, 0])
+        tool = tidy((tau_phi.T * bs.hamiltonian_field(f1))[0, 0])     # no simplify: compare decides
     if assume:
         tool = tool.xreplace(assume)
     tool_on_d = env.on_distribution(tool)
