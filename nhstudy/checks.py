@@ -44,16 +44,30 @@ def balance_note(equations):
 
 
 def energy_series(problem, t, X):
-    return np.array([problem.energy(ti, xi) for ti, xi in zip(t, X)])
+    if len(t) == 0:
+        return np.zeros(0)
+    return problem.energy_many(np.asarray(t, dtype=float), X)
+
+
+def _step_drift(result, key):
+    sd = getattr(result, "extra", None) or {}
+    sd = sd.get("step_drift")
+    return None if not sd else sd.get(key)
 
 
 def energy_drift(problem, result):
-    """(figure, series): the energy balance error at each sample and its maximum."""
+    """(figure, E, series): the energy balance error at each sample, and the figure: its maximum
+    over the samples and, where the driver measured it (``result.extra["step_drift"]``), over
+    every accepted step (nhstudy.simulate.stepdrift)."""
     E = energy_series(problem, result.t, result.X)
     err = E - E[0] - result.W
     scale = max(1.0, abs(E[0]))
     series = np.abs(err) / scale
-    return float(np.max(series)) if len(series) else 0.0, E, series
+    figure = float(np.max(series)) if len(series) else 0.0
+    at_steps = _step_drift(result, "energy")
+    if at_steps is not None:
+        figure = float(np.max([figure, at_steps]))        # NaN wins, as at samples
+    return figure, E, series
 
 
 def constraint_series(problem, t, X):
@@ -66,10 +80,17 @@ def constraint_series(problem, t, X):
 
 
 def constraint_drift(problem, result):
+    """({position, velocity, max}, pos, vel): residuals at each sample; the figures are maxima over
+    the samples and, where the driver measured them, over every accepted step."""
     pos, vel = constraint_series(problem, result.t, result.X)
     p = float(np.max(np.abs(pos))) if pos.size else 0.0
     v = float(np.max(np.abs(vel))) if vel.size else 0.0
-    return {"position": p, "velocity": v, "max": max(p, v)}, pos, vel
+    sp_, sv = _step_drift(result, "position"), _step_drift(result, "velocity")
+    if sp_ is not None and pos.size:
+        p = float(np.max([p, sp_]))
+    if sv is not None and vel.size:
+        v = float(np.max([v, sv]))
+    return {"position": p, "velocity": v, "max": float(np.max([p, v]))}, pos, vel
 
 
 def random_admissible_states(problem, x_ref, count, seed, spread=0.1, t=0.0):

@@ -310,11 +310,44 @@ class NumericProblem:
         res[n:] = self._solve(K, r, t, x)[:n]     # LU: an indefinite M is solved; a singular one raises
         return res
 
-    def rhs_many(self, t, X) -> np.ndarray:
-        """rhs at many states: X has one state per row; t a scalar or one time per row."""
+    def rhs_many(self, t, X, singular="raise") -> np.ndarray:
+        """rhs at many states: X has one state per row; t a scalar or one time per row.
+
+        One call of the compiled core and one of the unrolled solve over all rows (symengine loops
+        over them natively: ~0.1 us a state against ~3 us for :meth:`rhs`); rows whose pivot flags
+        say the unrolled factorization is not to be trusted are solved by LU, one by one, as
+        :meth:`rhs` does. ``singular="raise"`` raises SingularSystemError for a singular row;
+        ``"nan"`` fills that row with NaN instead (an ensemble finds which member failed and why by
+        calling :meth:`rhs` on it)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        ts = np.broadcast_to(np.asarray(t, dtype=float), X.shape[:1])
-        return np.array([self.rhs(ts[i], X[i]) for i in range(X.shape[0])]).reshape(X.shape[0], 2 * self.n)
+        N, n, m = X.shape[0], self.n, self.m
+        ts = np.broadcast_to(np.asarray(t, dtype=float), (N,))
+        self.counters["rhs"] += N
+        out = np.atleast_2d(self._core(self._point(ts, X))).reshape(N, self._core.size)
+        res = np.empty((N, 2 * n))
+        res[:, :n] = out[:, :n]
+        ok = np.zeros(N, dtype=bool)
+        if self._unrolled is not None and N:
+            sol = np.asarray(self._unrolled._f(out), dtype=float).reshape(N, self._unrolled.size)
+            with np.errstate(invalid="ignore"):
+                ok = (sol[:, n + m] > SINGULAR_RTOL) & (sol[:, n + m + 1] > SINGULAR_RTOL)
+            res[ok, n:] = sol[ok, :n]
+        for i in np.flatnonzero(~ok):
+            _, K, r = self._split(out[i])
+            try:
+                res[i, n:] = self._solve(K, r, ts[i], X[i])[:n]
+            except SingularSystemError:
+                if singular == "raise":
+                    raise
+                res[i] = np.nan
+        return res
+
+    def energy_many(self, t, X) -> np.ndarray:
+        """The energy at many states (one per row of X), one compiled call."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        f = self._get("energy", lambda: self._compile([self.equations.energy]))
+        return np.asarray(f(self._point(np.broadcast_to(np.asarray(t, dtype=float), X.shape[:1]), X)),
+                          dtype=float).reshape(X.shape[0])
 
     def multipliers(self, t, x) -> np.ndarray:
         """lambda in M u' = f + A^T lambda (the symmetric K solves for -lambda)."""

@@ -18,6 +18,7 @@ import numpy as np
 from ..boundary import describe
 from ..errors import NHStudyError
 from .base import solver_class
+from .stepdrift import StepDrift
 from .system import SimSystem
 
 __all__ = ["SimResult", "integrate"]
@@ -91,6 +92,10 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
         return _failed_at_start(spec, x0, t0, started, _reason(exc))
     ts.append(t0)
     ys.append(y0)
+    try:
+        drift = StepDrift(problem, t0, y0[None, :-1])      # drift at every accepted step (and at samples)
+    except Exception:  # noqa: BLE001 - an energy that cannot be evaluated at the start: samples only
+        drift = None
     grid = _sample_times(t0, t1, spec.samples)
     k = 1                                         # next sample to produce
     stride = None
@@ -114,10 +119,12 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                 status, message = "failed", solver.message
                 break
             x = solver.y[:-1]
+            kept = solver.y                   # the state the motion continues from (projected, if it projects)
             why = system.domain_violation(solver.t, x)
             if why:
                 status, message = "failed", f"{why} at t = {solver.t:.6g}"
                 break
+            t_step = solver.t
             if cls.fixed_step:
                 if solver.nsteps % stride == 0 or solver.status == "finished":
                     ts.append(solver.t)
@@ -131,9 +138,11 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                     ys.append(np.array(yk))
                     k += 1
                 if spec.stabilize == "projection":
-                    y = system.project(solver.t, solver.y)
+                    y = kept = system.project(solver.t, solver.y)
                     if solver.status == "running" and not _reset(solver, y):
                         solver = _restart(make, solver, y)   # restart from the projected state
+            if drift is not None:
+                drift.update(t_step, kept[None, :])
             if progress is not None and (solver.t - last_report) > 0.02 * (t1 - t0):
                 last_report = solver.t
                 progress((solver.t - t0) / (t1 - t0))
@@ -154,6 +163,8 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                     t_stopped=float(solver.t) if status == "failed" else None, stabilize=spec.stabilize,
                     step=extra.get("step"), extra=extra)
     res.extra["steps"] = _steps(solver)
+    if drift is not None:
+        res.extra["step_drift"] = drift.record(0)
     if hasattr(solver, "newton_iterations"):
         res.extra["newton_iterations"] = solver.newton_iterations
         res.extra["jacobian_updates"] = solver.jacobian_updates
