@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["simulation_figures", "solution_figure", "comparison_figure"]
+__all__ = ["simulation_figures", "solution_figure", "comparison_figure", "ensemble_figures"]
 
 
 def _plt():
@@ -159,3 +159,72 @@ def comparison_figure(out_dir, series: dict, title="Energy error of each simulat
     ax.set_title(title)
     ax.legend(fontsize=8)
     return [_save(fig, Path(out_dir), "energy_comparison", "simulations", "comparison", title)]
+
+
+def _member_lines(ax, members, values, worst, log=False):
+    """One thin line per member (colour by member index), the worst member drawn last, thick, red."""
+    from matplotlib.collections import LineCollection
+    from matplotlib import colormaps
+    cmap = colormaps["viridis"]
+    segs, colors = [], []
+    M = len(members)
+    for j, (res, v) in enumerate(zip(members, values)):
+        if j == worst or v is None:
+            continue
+        y = _log_floor(v) if log else _drawable(v)
+        pts = np.column_stack((_drawable(res.t), y))
+        if log:
+            pts[:, 1] = np.log10(pts[:, 1])
+        segs.append(pts)
+        colors.append(cmap(j / max(1, M - 1)))
+    if segs:
+        ax.add_collection(LineCollection(segs, colors=colors, linewidths=0.6, alpha=0.8))
+    if values[worst] is not None:
+        y = _log_floor(values[worst]) if log else _drawable(values[worst])
+        ax.plot(_drawable(members[worst].t), np.log10(y) if log else y, color="red", lw=1.4,
+                label=f"worst: member {worst}")
+    ax.autoscale()
+    if log:
+        from matplotlib.ticker import FuncFormatter
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"1e{v:.0f}"))
+
+
+def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, index, worst):
+    """An ensemble's spread: one state entry of every member against time, every member's energy
+    error and largest constraint residual (log scale), the worst member in red. A member that failed
+    is drawn up to where it stopped."""
+    plt = _plt()
+    out_dir = Path(out_dir)
+    M = len(members)
+    label = problem.state_names[index]
+    figs = []
+    fig, ax = _figure(plt)
+    _member_lines(ax, members, [r.X[:, index] for r in members], worst)
+    ax.set_xlabel("t")
+    ax.set_ylabel(label)
+    ax.set_title(f"{name}: {label} of each of the {M} members")
+    ax.legend(fontsize=8)
+    figs.append(_save(fig, out_dir, f"{name}_ensemble_{_stem(label)}", "simulations", name,
+                      f"{label} of every member (colour: member index; red: the worst drift)"))
+    fig, ax = _figure(plt)
+    _member_lines(ax, members, list(energy_errs), worst, log=True)
+    ax.set_xlabel("t")
+    ax.set_ylabel("|E - E(0) - W| / max(1, |E(0)|)")
+    ax.set_title(f"{name}: energy balance error of each member")
+    ax.legend(fontsize=8)
+    figs.append(_save(fig, out_dir, f"{name}_ensemble_energy", "simulations", name,
+                      "Energy balance error of every member (log scale, 0 drawn at 1e-17)"))
+    if any(r is not None for r in residuals):
+        fig, ax = _figure(plt)
+        _member_lines(ax, members, list(residuals), worst, log=True)
+        ax.set_xlabel("t")
+        ax.set_ylabel("largest constraint residual")
+        ax.set_title(f"{name}: constraint residual of each member")
+        ax.legend(fontsize=8)
+        figs.append(_save(fig, out_dir, f"{name}_ensemble_constraints", "simulations", name,
+                          "Largest constraint residual of every member (log scale, 0 drawn at 1e-17)"))
+    return figs
+
+
+def _stem(label):
+    return "".join(c if c.isalnum() else "_" for c in label).strip("_")

@@ -184,12 +184,21 @@ def _simulate_all(ctx, progress, staging: Path):
     from .checks import balance_note, constraint_drift, energy_drift, explicit_time
     from .plots import comparison_figure, simulation_figures
     from .simulate import integrate
+    from .simulate.stepdrift import drift_where
     study = ctx.study
     records, checks, series = {}, [], {}
     figure_seconds = [0.0]
     timed = explicit_time(ctx.derivation.primary)
     note = balance_note(ctx.derivation.primary)
     for spec in study.simulations:
+        if spec.is_ensemble:       # initial: a list or a grid, integrated as one batch
+            from .ensemble_stage import simulate_ensemble
+            records[spec.name], failed, (label, curve), fig = simulate_ensemble(ctx, spec, progress, staging,
+                                                                                timed, note)
+            checks += failed
+            series[label] = curve
+            figure_seconds[0] += fig
+            continue
         problem = ctx.simulations[spec.name]["problem"]
         x0 = ctx.simulations[spec.name]["x0"]
         progress.log(f"simulating {spec.name} ({spec.method}, t_end = {spec.t_end:g})")
@@ -215,7 +224,8 @@ def _simulate_all(ctx, progress, staging: Path):
                "energy_growth": _energy_growth(res.t, err),
                "initial": dict(zip(problem.state_names, map(float, x0))),
                "parameters": dict(spec.parameters), "csv": rel_csv,
-               "message": res.message or "reached t_end", "energy_quantity": problem.equations.energy_kind}
+               "message": res.message or "reached t_end", "energy_quantity": problem.equations.energy_kind,
+               "drift_measured_at": drift_where(res)}
         if spec.checks:
             rec["checks"] = dict(spec.checks)
         if timed:

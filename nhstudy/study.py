@@ -46,6 +46,11 @@ DEFAULT_SOLUTION_ERROR = 1.0e-6
 # steps and wall time are also enforced while integrating (nhstudy.simulate.driver)
 MAX_SAMPLES = 100_000
 MAX_STEPS = 50_000_000
+# an ensemble (initial: a list, or a grid of {from, to, num}): at most MAX_MEMBERS initial states, and
+# members x samples at most MAX_ENSEMBLE_POINTS output points (rows of its CSV)
+MAX_MEMBERS = 1000
+MAX_ENSEMBLE_POINTS = 1_000_000
+GRID_KEYS = ("from", "to", "num")
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,15 @@ class SimulationSpec:
     parameters: dict = field(default_factory=dict)   # overrides for this simulation only
     line: int | None = None       # line of 'initial:' in the study file, for run-time messages
     checks: dict = field(default_factory=dict)       # this simulation's thresholds (override the study's)
+    # an ensemble: every member's initial mapping (``initial`` is the first one's), and how they were
+    # given: {"kind": "list"} or {"kind": "grid", "axes": [[key, [values]], ...]} (the product, the
+    # last key varying fastest)
+    members: tuple = ()
+    ensemble: dict | None = None
+
+    @property
+    def is_ensemble(self) -> bool:
+        return bool(self.members)
 
 
 @dataclass(frozen=True)
@@ -299,7 +313,11 @@ def _simulation(P, item, where, model, values, seen, i):
             sim_params[k] = float(v)
     if sim_params:
         _real_at(P, model, {**values, **sim_params}, f"{where}.parameters", item, "parameters")
-    initial = _initial(P, item, f"{where}.initial", model, {**values, **sim_params})
+    initial, members, ensemble = _initial(P, item, f"{where}.initial", model, {**values, **sim_params})
+    if members and samples is not None and len(members) * samples > MAX_ENSEMBLE_POINTS:
+        P.add(f"{where}.samples", f"{len(members)} members x {samples} samples = {len(members) * samples} output "
+                                  f"points; expected at most {MAX_ENSEMBLE_POINTS} (fewer samples or members)",
+              item, "samples")
     own = {}
     raw_c = item.get("checks")
     if raw_c is not None:
@@ -315,21 +333,106 @@ def _simulation(P, item, where, model, values, seen, i):
     return SimulationSpec(name=name, initial=initial, t_end=t_end or 1.0, method=method, rtol=rtol, atol=atol,
                           samples=samples or 1000, stabilize=stabilize, project=project, step=step,
                           max_step=max_step, baumgarte=tuple(baum), parameters=sim_params,
-                          line=P.doc.line(item, "initial"), checks=own)
+                          line=P.doc.line(item, "initial"), checks=own, members=members, ensemble=ensemble)
 
 
 def _initial(P, item, where, model, values):
+    """(initial mapping, members, ensemble): one mapping as before (members empty, ensemble None); or
+    an ensemble: a list of mappings, or one mapping where some values are grids {from, to, num}
+    (their product, the keys in the order written, the last one varying fastest)."""
     raw = item.get("initial")
     if raw is None:
-        return {}
+        return {}, (), None
+    if isinstance(raw, list):
+        return _initial_list(P, raw, where, item, model, values)
     if not isinstance(raw, dict):
-        P.add(where, f"found {type(raw).__name__}; expected a mapping such as {{x: 0, dot(x): 1}}", item, "initial")
-        return {}
+        P.add(where, f"found {type(raw).__name__}; expected a mapping such as {{x: 0, dot(x): 1}}, a list of "
+                     f"them, or a mapping with grids such as {{dot(x): {{from: 1, to: 5, num: 10}}}}", item, "initial")
+        return {}, (), None
+    axes = [k for k, v in raw.items() if isinstance(v, dict)]
+    if axes and any(not isinstance(k, str) for k in axes):
+        axes = [k for k in axes if isinstance(k, str)]
+    if not axes:
+        return _initial_mapping(P, raw, where, item, "initial", model, values), (), None
+    base = _initial_mapping(P, raw, where, item, "initial", model, values, grid_keys=axes)
+    grids, count = [], 1
+    for key in axes:
+        g = _grid(P, raw[key], f"{where}.{key}", raw, key, values)
+        if g is not None:
+            grids.append((key, g))
+            count *= len(g)
+    if len(grids) < len(axes):
+        return base, (), None
+    if count > MAX_MEMBERS:
+        P.add(where, f"the grid over {', '.join(axes)} has {' x '.join(str(len(g)) for _, g in grids)} = {count} "
+                     f"members; expected at most {MAX_MEMBERS} (lower num)", item, "initial")
+        return base, (), None
+    import itertools
+    members = tuple({**base, **dict(zip(axes, combo))} for combo in itertools.product(*(g for _, g in grids)))
+    members = tuple({k: m[k] for k in raw if k in m} for m in members)     # the keys in the order written
+    return members[0], members, {"kind": "grid", "axes": [[k, list(g)] for k, g in grids]}
+
+
+def _grid(P, g, where, parent, key, values):
+    """The values of one grid axis {from, to, num}, or None (a problem added)."""
+    P.check_keys(g, where, GRID_KEYS)
+    missing = [k for k in GRID_KEYS if k not in g]
+    if missing:
+        P.add(where, f"required key(s) {', '.join(missing)} missing; expected a grid {{from, to, num}}", parent, key)
+        return None
+    a = _value(P, g, "from", f"{where}.from", values)
+    b = _value(P, g, "to", f"{where}.to", values)
+    num = g["num"]
+    if isinstance(num, bool) or not isinstance(num, int) or not 2 <= num <= MAX_MEMBERS:
+        P.add(f"{where}.num", f"found {brief(num)}; expected a whole number from 2 to {MAX_MEMBERS}{number_hint(num)}",
+              g, "num")
+        return None
+    if a is None or b is None:
+        return None
+    if a == b:
+        P.add(where, f"from and to are both {a:g}; expected a range (or give the value itself)", g, "from")
+        return None
+    import numpy as np
+    out = [float(v) for v in np.linspace(a, b, num)]
+    if not all(math.isfinite(v) for v in out) or len(set(out)) < num:
+        P.add(where, f"the range from {a:g} to {b:g} cannot be divided into {num} distinct values", g, "num")
+        return None
+    return out
+
+
+def _initial_list(P, raw, where, item, model, values):
+    if not raw:
+        P.add(where, "found an empty list; expected a list of initial mappings such as [{x: 0}, {x: 1}]", item,
+              "initial")
+        return {}, (), None
+    if len(raw) > MAX_MEMBERS:
+        P.add(where, f"found {len(raw)} initial mappings; expected at most {MAX_MEMBERS}", raw, 0)
+        return {}, (), None
+    members = []
+    for j, entry in enumerate(raw):
+        w = f"{where}[{j}]"
+        if not isinstance(entry, dict):
+            P.add(w, f"found {brief(entry)}; expected a mapping such as {{x: 0, dot(x): 1}}", raw, j)
+            continue
+        grids = [k for k, v in entry.items() if isinstance(v, dict)]
+        if grids:
+            P.add(f"{w}.{grids[0]}", "a grid {from, to, num} inside a list of initial mappings; expected a number "
+                                     "(give either a list of mappings or one mapping with grids)", entry, grids[0])
+            continue
+        members.append(_initial_mapping(P, entry, w, raw, j, model, values))
+    if len(members) < len(raw):
+        return (members[0] if members else {}), (), None
+    return members[0], tuple(members), {"kind": "list"}
+
+
+def _initial_mapping(P, raw, where, item, item_key, model, values, grid_keys=()):
     free = model.free_coordinates
     eliminated = {h.eliminate: h.name for h in model.holonomic if h.eliminate}
     allowed = list(free) + [f"dot({c})" for c in free]
     out = {}
     for key in raw:
+        if key in grid_keys:
+            continue
         kw = f"{where}.{key}"
         base = key[4:-1] if isinstance(key, str) and key.startswith("dot(") and key.endswith(")") else key
         if base in eliminated:
@@ -343,10 +446,16 @@ def _initial(P, item, where, model, values):
         v = _value(P, raw, key, kw, values)
         if v is not None:
             out[key] = v
+    for key in grid_keys:
+        base = key[4:-1] if isinstance(key, str) and key.startswith("dot(") and key.endswith(")") else key
+        if key not in allowed or base in eliminated:
+            P.add(f"{where}.{key}", f"'{key}' is not a coordinate or velocity of system '{model.name}' that can be "
+                                    f"given{did_you_mean(str(key), allowed)}; expected one of {', '.join(allowed)}",
+                  raw, key)
     missing = [c for c in free if c not in raw]
     if missing:
         P.add(where, f"initial position(s) of {', '.join(missing)} missing; every coordinate needs a value "
-                     f"(velocities left out are solved from the constraints)", item, "initial")
+                     f"(velocities left out are solved from the constraints)", item, item_key)
     return out
 
 

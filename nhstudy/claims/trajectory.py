@@ -44,6 +44,10 @@ def parse(ck):
         ck.add(KEY, f"'{sim}' is not a simulation of this study{did_you_mean(sim, known)}; the simulations are "
                     f"{', '.join(known) or '(none)'}")
         return None
+    if sim in _ensemble_names(ck):
+        ck.add(KEY, f"'{sim}' is an ensemble (its initial: is a list or a grid); a trajectory claim is about one "
+                    f"motion: expected a simulation with one initial mapping")
+        return None
     measures = [k for k in MEASURES if k in ck.item]
     if len(measures) != 1:
         ck.P.add(ck.where, f"give exactly one of {', '.join(MEASURES)} (found {', '.join(measures) or 'none'})",
@@ -129,6 +133,19 @@ def _parse_match(ck):
     return {"model": model, "initial": dict(initial), "compare": exprs, "text": [str(c) for c in compare]}
 
 
+def _ensemble_names(ck):
+    """Simulations whose initial: is a list, or a mapping with a grid {from, to, num}."""
+    data = getattr(getattr(ck.P, "doc", None), "data", None)
+    raw = data.get("simulations") if isinstance(data, dict) else None
+    out = set()
+    for s in raw if isinstance(raw, list) else []:
+        if isinstance(s, dict) and isinstance(s.get("name"), str):
+            init = s.get("initial")
+            if isinstance(init, list) or (isinstance(init, dict) and any(isinstance(v, dict) for v in init.values())):
+                out.add(s["name"])
+    return out
+
+
 def _simulation_names(ck):
     doc = getattr(ck.P, "doc", None)
     data = getattr(doc, "data", None)
@@ -163,6 +180,9 @@ def first_sign_change(t, values):
 def check(spec, env, assume):
     sim = env.simulations.get(spec["simulation"]) if env.simulations else None
     result = sim.get("result") if isinstance(sim, dict) else None
+    if result is None and isinstance(sim, dict) and sim.get("ensemble") is not None:
+        return {"verdict": "undetermined", "measured": None,
+                "detail": f"the simulation '{spec['simulation']}' is an ensemble; a trajectory claim is about one motion"}
     if result is None:
         return {"verdict": "undetermined", "measured": None,
                 "detail": f"the simulation '{spec['simulation']}' has no result in this run"}

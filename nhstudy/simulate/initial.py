@@ -173,6 +173,12 @@ def simulation_initial_states(study, equations, compile_problem, base=None):
     states, issues = {}, []
     for i, spec in enumerate(study.simulations):
         p = shared.with_parameters(spec.parameters) if spec.parameters else base
+        if spec.members:
+            from .ensemble import member_initial_states
+            X0, found = member_initial_states(p, spec, file=study.path, where=f"simulations[{i}].initial")
+            issues += found
+            states[spec.name] = {"problem": p, "x0": X0[0], "members": X0}
+            continue
         x0, found = initial_problems(p, spec.initial, project=spec.project, file=study.path,
                                      where=f"simulations[{i}].initial", line=spec.line)
         issues += found

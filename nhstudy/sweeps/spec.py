@@ -170,6 +170,11 @@ def _montecarlo(P, item, where, name, model, simulations, limit):
         P.add(f"{where}.simulation", f"'{sim}' is not a simulations entry of the study{did_you_mean(str(sim), simulations)}"
                                      f"; the simulations are {', '.join(simulations) or '(none)'}", item, "simulation")
         return None
+    if getattr(simulations[sim], "members", ()):
+        P.add(f"{where}.simulation", f"'{sim}' is an ensemble (its initial: is a list or a grid); a sweep varies "
+                                     f"the initial state of one motion: expected a simulation with one initial "
+                                     f"mapping", item, "simulation")
+        return None
     n = item.get("samples")
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_SAMPLES:
         P.add(f"{where}.samples", f"found {n!r}; expected a whole number from 1 to {MAX_SAMPLES}", item, "samples")
