@@ -46,9 +46,11 @@ def _write_csv(path: Path, problem, members, series):
 
 
 def _plotted(spec, problem, members):
-    """The state entry drawn for every member: the first one the ensemble varies, or else the one
-    whose final values spread the most."""
+    """The state entry drawn for every member: the simulation's ``plot:``, or else the first one the
+    ensemble varies, or else the one whose final values spread the most."""
     names = list(problem.state_names)
+    if getattr(spec, "plot", None) in names:
+        return names.index(spec.plot)
     varied = []
     for key in (spec.members[0] if spec.members else {}):
         if key in names and len({m.get(key) for m in spec.members}) > 1:
@@ -61,6 +63,16 @@ def _plotted(spec, problem, members):
     with np.errstate(invalid="ignore"):
         spread = np.nan_to_num(finals.std(axis=0))
     return int(np.argmax(spread))
+
+
+def _colour(spec):
+    """(key, first, last) of a grid over one key: what the figures' colours mean; else None (the
+    member index)."""
+    ens = spec.ensemble or {}
+    axes = ens.get("axes") or []
+    if ens.get("kind") == "grid" and len(axes) == 1 and axes[0][1]:
+        return axes[0][0], axes[0][1][0], axes[0][1][-1]
+    return None
 
 
 def simulate_ensemble(ctx, spec, progress, staging, timed, note):
@@ -91,7 +103,8 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
         idx = rec["ensemble"]["plotted_index"]
         figures = ensemble_figures(staging, spec.name, problem, ens.members, [s[1] for s in series],
                                    [np.max(np.abs(np.hstack((s[2], s[3]))), axis=1) if s[2].size or s[3].size
-                                    else None for s in series], idx, rec["ensemble"]["worst_member"])
+                                    else None for s in series], idx, rec["ensemble"]["worst_member"],
+                                   colour=_colour(spec))
         ctx.figures.extend(figures)
     rec["ensemble"].pop("plotted_index")
     fig_s = time.perf_counter() - t_fig

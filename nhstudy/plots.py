@@ -189,10 +189,24 @@ def _member_lines(ax, members, values, worst, log=False):
         ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"1e{v:.0f}"))
 
 
-def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, index, worst):
+def _colourbar(fig, ax, M, colour):
+    """What the colours mean: the one grid axis's values (``colour`` = (key, first, last)), or the
+    member index."""
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+    label, lo, hi = colour if colour else ("member", 0, max(1, M - 1))
+    sm = ScalarMappable(norm=Normalize(lo, hi), cmap=colormaps["viridis"])
+    cb = fig.colorbar(sm, ax=ax, pad=0.01, fraction=0.04)
+    cb.ax.set_title(label, fontsize=7)
+    cb.ax.tick_params(labelsize=7)
+
+
+def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, index, worst, colour=None):
     """An ensemble's spread: one state entry of every member against time, every member's energy
     error and largest constraint residual (log scale), the worst member in red. A member that failed
-    is drawn up to where it stopped."""
+    is drawn up to where it stopped. ``colour`` = (grid key, first, last) labels the colours (else
+    they are the member index)."""
     plt = _plt()
     out_dir = Path(out_dir)
     M = len(members)
@@ -200,14 +214,16 @@ def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, in
     figs = []
     fig, ax = _figure(plt)
     _member_lines(ax, members, [r.X[:, index] for r in members], worst)
+    _colourbar(fig, ax, M, colour)
     ax.set_xlabel("t")
     ax.set_ylabel(label)
     ax.set_title(f"{name}: {label} of each of the {M} members")
     ax.legend(fontsize=8)
     figs.append(_save(fig, out_dir, f"{name}_ensemble_{_stem(label)}", "simulations", name,
-                      f"{label} of every member (colour: member index; red: the worst drift)"))
+                      f"{label} of every member (red: the member with the worst drift)"))
     fig, ax = _figure(plt)
     _member_lines(ax, members, list(energy_errs), worst, log=True)
+    _colourbar(fig, ax, M, colour)
     ax.set_xlabel("t")
     ax.set_ylabel("|E - E(0) - W| / max(1, |E(0)|)")
     ax.set_title(f"{name}: energy balance error of each member")
@@ -217,6 +233,7 @@ def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, in
     if any(r is not None for r in residuals):
         fig, ax = _figure(plt)
         _member_lines(ax, members, list(residuals), worst, log=True)
+        _colourbar(fig, ax, M, colour)
         ax.set_xlabel("t")
         ax.set_ylabel("largest constraint residual")
         ax.set_title(f"{name}: constraint residual of each member")

@@ -37,7 +37,7 @@ STABILIZERS = ("none", "projection", "baumgarte")
 CHECK_KEYS = ("energy_drift", "constraint_drift", "formulation_agreement", "solution_error")
 REPORT_FORMATS = ("html", "pdf", "json")
 SIM_KEYS = ("name", "initial", "t_end", "method", "rtol", "atol", "samples", "stabilize", "project",
-            "step", "max_step", "baumgarte", "parameters", "checks")
+            "step", "max_step", "baumgarte", "parameters", "checks", "plot")
 SIM_CHECK_KEYS = ("energy_drift", "constraint_drift")      # a simulation's own thresholds
 SOL_KEYS = ("name", "description", "constants", "expr", "t_end", "method", "rtol", "atol", "samples")
 NAME_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}$")   # names become file names: bounded
@@ -76,6 +76,7 @@ class SimulationSpec:
     # last key varying fastest)
     members: tuple = ()
     ensemble: dict | None = None
+    plot: str | None = None       # an ensemble's state entry drawn for every member (default: the first varied)
 
     @property
     def is_ensemble(self) -> bool:
@@ -318,6 +319,18 @@ def _simulation(P, item, where, model, values, seen, i):
         P.add(f"{where}.samples", f"{len(members)} members x {samples} samples = {len(members) * samples} output "
                                   f"points; expected at most {MAX_ENSEMBLE_POINTS} (fewer samples or members)",
               item, "samples")
+    plot = item.get("plot")
+    if plot is not None:
+        states = list(model.free_coordinates) + [f"dot({c})" for c in model.free_coordinates]
+        if not members:
+            P.add(f"{where}.plot", "'plot' names the state drawn for every member of an ensemble; this simulation "
+                                   "has one initial mapping (its figures draw every coordinate): leave it out", item,
+                  "plot")
+            plot = None
+        elif not isinstance(plot, str) or plot not in states:
+            P.add(f"{where}.plot", f"found {brief(plot)}{did_you_mean(str(plot), states)}; expected a coordinate or "
+                                   f"velocity of system '{model.name}': {', '.join(states)}", item, "plot")
+            plot = None
     own = {}
     raw_c = item.get("checks")
     if raw_c is not None:
@@ -333,7 +346,8 @@ def _simulation(P, item, where, model, values, seen, i):
     return SimulationSpec(name=name, initial=initial, t_end=t_end or 1.0, method=method, rtol=rtol, atol=atol,
                           samples=samples or 1000, stabilize=stabilize, project=project, step=step,
                           max_step=max_step, baumgarte=tuple(baum), parameters=sim_params,
-                          line=P.doc.line(item, "initial"), checks=own, members=members, ensemble=ensemble)
+                          line=P.doc.line(item, "initial"), checks=own, members=members, ensemble=ensemble,
+                          plot=plot)
 
 
 def _initial(P, item, where, model, values):

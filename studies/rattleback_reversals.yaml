@@ -15,6 +15,17 @@ simulations:
     rtol: 1.0e-10
     atol: 1.0e-12
     samples: 1501
+  # The same start on a grid of spins instead of a cloud: 9 spins from -6 to 6 rad/s, one batched
+  # integration. Every negative spin reverses within 10 s; the positive ones slow down, and the one
+  # started without spin begins to turn (its rocking becomes spin): dot(gamma) of every member.
+  - name: spin_grid
+    initial: {x: 0, y: 0, gamma: 0, alpha: 0.008726646259971648, beta: 0.008726646259971648,
+              dot(gamma): {from: -6, to: 6, num: 9}, dot(alpha): 0, dot(beta): 0}
+    t_end: 10
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
+    samples: 201
 sweeps:
   - name: reversals
     simulation: spin

@@ -15,6 +15,18 @@ simulations:
     rtol: 1.0e-11
     atol: 1.0e-12
     samples: 500
+  # An ensemble across Routh's threshold: 21 spins from 1 to 3 (Omega_c = 1.808), each started
+  # upright but for a tilt of 0.01, integrated as one batch. Below Omega_c the tilt grows to 0.3-1.1
+  # rad within 10 s; from 2.0 up it stays below 0.1 (theta of every member in the report).
+  - name: across_routh
+    initial: {x: 0, y: 0, theta: 0.01, psi: 0, phi: 0, dot(phi): {from: 1.0, to: 3.0, num: 21}, dot(psi): 0,
+              dot(theta): 0}
+    plot: theta
+    t_end: 10
+    method: DOP853
+    rtol: 1.0e-11
+    atol: 1.0e-12
+    samples: 500
 checks:
   energy_drift: 1.0e-8
   constraint_drift: 1.0e-8

@@ -156,6 +156,19 @@ def test_bad_ensembles_get_located_errors(tmp_path, initial, path, found, expect
         assert expected in q.message
 
 
+def test_plot_names_a_state_of_an_ensemble(tmp_path):
+    p = _study(tmp_path, "{x: 0, y: 0, phi: 0, dot(x): 1, dot(phi): {from: 1, to: 2, num: 3}}")
+    p.write_text(p.read_text() + "    plot: phi\n")
+    assert load_study(p).simulations[0].plot == "phi"
+    p.write_text(p.read_text().replace("plot: phi", "plot: psi"))
+    q = [q for q in _problems(p) if q.path == "simulations[0].plot"][0]
+    assert "found 'psi'" in q.message and "expected a coordinate or velocity" in q.message and q.line == 8
+    p = _study(tmp_path, "{x: 0, y: 0, phi: 0, dot(x): 1, dot(phi): 1}")
+    p.write_text(p.read_text() + "    plot: phi\n")
+    q = [q for q in _problems(p) if q.path == "simulations[0].plot"][0]
+    assert "one initial mapping" in q.message
+
+
 def test_members_times_samples_is_capped_at_validation(tmp_path):
     samples = MAX_ENSEMBLE_POINTS // 100 + 1
     p = _study(tmp_path, "{x: 0, y: 0, phi: 0, dot(x): 1, dot(phi): {from: 1, to: 2, num: 100}}", samples=samples)

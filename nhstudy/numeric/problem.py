@@ -319,19 +319,32 @@ class NumericProblem:
         :meth:`rhs` does. ``singular="raise"`` raises SingularSystemError for a singular row;
         ``"nan"`` fills that row with NaN instead (an ensemble finds which member failed and why by
         calling :meth:`rhs` on it)."""
-        X = np.atleast_2d(np.asarray(X, dtype=float))
+        X = np.asarray(X, dtype=float)
+        if X.ndim != 2:
+            X = np.atleast_2d(X)
         N, n, m = X.shape[0], self.n, self.m
-        ts = np.broadcast_to(np.asarray(t, dtype=float), (N,))
+        if X.shape[1] != 2 * n:
+            self._point(0.0, X)                     # raises the message that names the state
         self.counters["rhs"] += N
-        out = np.atleast_2d(self._core(self._point(ts, X))).reshape(N, self._core.size)
+        # the points built in place (np.broadcast_to and concatenate cost more than the native calls)
+        pts = np.empty((N, 1 + 2 * n + len(self.runtime)))
+        pts[:, 0] = t
+        pts[:, 1:1 + 2 * n] = X
+        pts[:, 1 + 2 * n:] = self._pvals
+        ts = pts[:, 0]
+        out = self._core(pts)
         res = np.empty((N, 2 * n))
         res[:, :n] = out[:, :n]
-        ok = np.zeros(N, dtype=bool)
         if self._unrolled is not None and N:
-            sol = np.asarray(self._unrolled._f(out), dtype=float).reshape(N, self._unrolled.size)
+            sol = self._unrolled._f(out)
             with np.errstate(invalid="ignore"):
                 ok = (sol[:, n + m] > SINGULAR_RTOL) & (sol[:, n + m + 1] > SINGULAR_RTOL)
+            if ok.all():
+                res[:, n:] = sol[:, :n]
+                return res
             res[ok, n:] = sol[ok, :n]
+        else:
+            ok = np.zeros(N, dtype=bool)
         for i in np.flatnonzero(~ok):
             _, K, r = self._split(out[i])
             try:

@@ -150,7 +150,8 @@ class _BatchF:
         out = np.empty_like(Y)
         p = self.problem
         out[:, :-1] = p.rhs_many(t, X, singular="nan")
-        bad = np.flatnonzero(np.isnan(out[:, -2]) & np.all(np.isfinite(X), axis=1))
+        bad = np.flatnonzero(np.isnan(out[:, -2]) & np.all(np.isfinite(X), axis=1)) \
+            if np.isnan(out[:, -2]).any() else ()
         for i in bad:
             if int(i) not in self.singular:
                 try:
@@ -158,6 +159,9 @@ class _BatchF:
                     self.singular[int(i)] = "the right-hand side is not finite"
                 except Exception as exc:  # noqa: BLE001 - the member's reason
                     self.singular[int(i)] = _reason(exc)
+        if self._power is None and self._extra is None and not self._affine:
+            out[:, -1] = 0.0
+            return out.ravel()
         w = np.zeros(Y.shape[0])
         if self._power is not None:
             w += np.asarray(self._power(t, X), dtype=float).reshape(-1)
