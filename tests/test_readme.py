@@ -13,5 +13,8 @@ def test_readme_study_example_validates(tmp_path):
     p = tmp_path / "readme_study.yaml"
     p.write_text(block.replace("system: ../systems/knife_edge.yaml", "system: knife_edge"))
     study = load_study(p)
-    assert [s.name for s in study.simulations] == ["spin"]
+    assert [s.name for s in study.simulations] == ["spin", "fan"]
+    assert not study.simulations[0].is_ensemble
+    fan = study.simulations[1]
+    assert len(fan.members) == 26 and fan.plot == "phi" and fan.members[-1]["dot(phi)"] == 3.0
     assert study.model.name == "knife_edge"
