@@ -16,6 +16,7 @@ compiled call per figure and step.
 from __future__ import annotations
 
 import numpy as np
+import sympy as sp
 
 __all__ = ["StepDrift", "drift_where"]
 
@@ -24,42 +25,81 @@ class StepDrift:
     def __init__(self, problem, t0, X0):
         X0 = np.atleast_2d(np.asarray(X0, dtype=float))
         self.problem = problem
-        self.E0 = problem.energy_many(t0, X0)
+        eq = problem.equations
+        self._nh = len(problem.holonomic_names)
+        self._m = problem.m
+        exprs = [eq.energy] + list(eq.holonomic.values())
+        if self._m:
+            exprs += list(eq.constraint_matrix * sp.Matrix(eq.u) + eq.constraint_affine)
+        # the energy, phi and A u + b in one compiled call per step, for all rows at once (compiled
+        # once per problem; problems from with_parameters share it, the parameters being inputs)
+        self._c = problem._get("stepdrift", lambda: problem._compile(exprs))
+        n = problem.n
+        self._buf = np.empty(1 + 2 * n + len(problem._pvals))
+        self._buf[1 + 2 * n:] = problem._pvals
+        self._out = np.empty((1, self._c.size))
+        self._n2 = 2 * n
+        self.E0 = self._values(t0, X0)[:, 0].copy()
         self.scale = np.maximum(1.0, np.abs(self.E0))
+        self._e0, self._s0 = float(self.E0[0]), float(self.scale[0])
         k = X0.shape[0]
         self.energy = np.zeros(k)
         self.position = np.zeros(k)
         self.velocity = np.zeros(k)
         self.steps = np.zeros(k, dtype=int)
-        self._hol = bool(problem.holonomic_names)
-        self._m = problem.m
+
+    def _values(self, t, X):
+        if X.shape[0] == 1:                       # a single run: no array building per step
+            buf = self._buf
+            buf[0] = t
+            buf[1:1 + self._n2] = X[0]
+            return self._c.into(buf, self._out[0]).reshape(1, -1)
+        return np.asarray(self._c(self.problem._point(t, X)), dtype=float).reshape(X.shape[0], -1)
 
     def update(self, t, Y, rows=None):
         """Y: the states (q, u, W) after an accepted step, one row per member in ``rows`` (default
         all). Non-finite figures are kept (NaN makes the maximum NaN, as at samples)."""
-        Y = np.atleast_2d(np.asarray(Y, dtype=float))
-        rows = np.arange(Y.shape[0]) if rows is None else np.asarray(rows, dtype=int)
-        X, W = Y[:, :-1], Y[:, -1]
-        p = self.problem
+        Y = np.asarray(Y, dtype=float)
+        if rows is None and Y.shape[0] == 1 and len(self.energy) == 1:
+            self._update_one(t, Y[0])
+            return
+        rows = slice(None) if rows is None else np.asarray(rows, dtype=int)
         with np.errstate(all="ignore"):
-            err = np.abs(p.energy_many(t, X) - self.E0[rows] - W) / self.scale[rows]
-            self.energy[rows] = _max(self.energy[rows], err)
-            if self._hol:
-                pos = np.abs(np.asarray(p.position_residuals(t, X), dtype=float).reshape(len(rows), -1))
-                self.position[rows] = _max(self.position[rows], pos.max(axis=1))
+            out = self._values(t, Y[:, :-1])
+            err = np.abs(out[:, 0] - self.E0[rows] - Y[:, -1]) / self.scale[rows]
+            self.energy[rows] = np.maximum(self.energy[rows], err)
+            nh = self._nh
+            if nh:
+                self.position[rows] = np.maximum(self.position[rows], np.abs(out[:, 1:1 + nh]).max(axis=1))
             if self._m:
-                vel = np.abs(np.asarray(p.velocity_residuals(t, X), dtype=float).reshape(len(rows), -1))
-                self.velocity[rows] = _max(self.velocity[rows], vel.max(axis=1))
+                self.velocity[rows] = np.maximum(self.velocity[rows], np.abs(out[:, 1 + nh:]).max(axis=1))
         self.steps[rows] += 1
+
+    def _update_one(self, t, y):
+        """The same for one run, in Python floats (a few microseconds a step)."""
+        buf = self._buf
+        buf[0] = t
+        buf[1:1 + self._n2] = y[:-1]
+        out = self._c.into(buf, self._out[0])
+        e = abs(out[0] - self._e0 - y[-1]) / self._s0
+        if not e <= self.energy[0] and self.energy[0] == self.energy[0]:    # larger, or NaN (then kept)
+            self.energy[0] = e
+        if len(out) > 1:
+            a = np.abs(out)
+            nh = self._nh
+            if nh:
+                p = a[1:1 + nh].max()
+                if not p <= self.position[0] and self.position[0] == self.position[0]:
+                    self.position[0] = p
+            if self._m:
+                v = a[1 + nh:].max()
+                if not v <= self.velocity[0] and self.velocity[0] == self.velocity[0]:
+                    self.velocity[0] = v
+        self.steps[0] += 1
 
     def record(self, j=0) -> dict:
         return {"steps": int(self.steps[j]), "energy": float(self.energy[j]), "position": float(self.position[j]),
                 "velocity": float(self.velocity[j])}
-
-
-def _max(a, b):
-    """Elementwise maximum that keeps NaN (np.maximum does)."""
-    return np.maximum(a, b)
 
 
 def drift_where(result) -> str:
