@@ -297,7 +297,34 @@ def test_a_failing_member_is_recorded_and_the_others_go_on(fall):
     assert bad.t_stopped == pytest.approx(alone.t_stopped, rel=1e-6)
 
 
-def test_a_singular_member_fails_alone(coin):
+SINGULAR = """\
+name: vanishing
+title: An inertia x**2 that vanishes at x = 0, where the potential pushes it
+parameters: {k: 1}
+coordinates: [x, y]
+kinetic: x**2*dot(x)**2/2 + dot(y)**2/2
+potential: k*x
+"""
+
+
+def test_a_member_whose_mass_matrix_becomes_singular_fails_alone(tmp_path_factory):
+    # from x = 1 the motion reaches x = 0 at t = 0.943 (M = x**2 singular there); from x = 3 not
+    # before t = 2: the first fails in a stage of the batch, the second goes on
+    p = _system(tmp_path_factory, SINGULAR, "vanishing")
+    members = [{"x": 1.0, "y": 0, "dot(x)": 0.0, "dot(y)": 1}, {"x": 3.0, "y": 0, "dot(x)": 0.0, "dot(y)": 1}]
+    spec = _ens_spec(members, t_end=2.0, samples=41)
+    X0, _ = member_initial_states(p, spec)
+    ens = integrate_ensemble(p, spec, X0)
+    bad, good = ens.members
+    alone = integrate(p, replace(spec, members=(), ensemble=None), X0[0])
+    assert alone.status == "failed" and "mass matrix is singular" in alone.message
+    assert bad.status == "failed" and "mass matrix is singular" in bad.message and "in the step from" in bad.message
+    assert bad.t_stopped == pytest.approx(alone.t_stopped, rel=1e-9) and bad.t[-1] == bad.t_stopped
+    s = integrate(p, replace(spec, members=(), ensemble=None), X0[1])
+    assert good.ok and s.ok and np.max(np.abs(good.X - s.X)) < 1e-8
+
+
+def test_a_member_not_finite_at_the_start_fails_alone(coin):
     # NaN in one member's state: that member fails at the start, the others run
     spec = _ens_spec(_coin_members([1.0, 2.0]), t_end=0.5)
     X0, _ = member_initial_states(coin, spec)
