@@ -78,22 +78,34 @@ def _colour(spec):
 def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     """(record, checks, (label, (t, err))) of the ensemble ``spec``; the members' results are kept in
     ``ctx.simulations[spec.name]["ensemble"]``."""
+    from .cache.stages import through, through_figures
     from .checks import constraint_drift, energy_drift
     from .run import _multipliers
-    from .simulate.ensemble import integrate_ensemble
+    from .simulate.ensemble import EnsembleResult, integrate_ensemble
     state = ctx.simulations[spec.name]
     problem, X0 = state["problem"], state["members"]
-    progress.log(f"simulating {spec.name}: an ensemble of {len(X0)} initial states ({spec.method}, "
-                 f"t_end = {spec.t_end:g})")
-    ens = integrate_ensemble(problem, spec, X0, progress=progress.bar(spec.name))
-    series = []
+    head = f"{spec.name}: an ensemble of {len(X0)} initial states ({spec.method}, t_end = {spec.t_end:g})"
+
+    def compute():
+        progress.log(f"simulating {head}")
+        ens = integrate_ensemble(problem, spec, X0, progress=progress.bar(spec.name))
+        series = []
+        with np.errstate(all="ignore"):
+            for res in ens.members:
+                drift, E, err = energy_drift(problem, res)
+                cd, pos, vel = constraint_drift(problem, res)
+                lam = _multipliers(problem, res)
+                series.append({"E": E, "err": err, "pos": pos, "vel": vel, "lam": lam, "drift": drift, "cd": cd})
+        return {"ensemble": ens.to_data(), "series": series}
+
+    data, hit = through(getattr(ctx, "stages", None), "simulation", spec.name, compute, spec=spec, x0=X0,
+                        problem=repr(problem),
+                        keep=lambda d: not any(m["extra"].get("wall_limited") for m in d["ensemble"]["members"]))
+    if hit:
+        progress.log(f"simulation {head}: reused from the cache")
+    ens = EnsembleResult.from_data(data["ensemble"])
+    series = [tuple(d[k] for k in ("E", "err", "pos", "vel", "lam", "drift", "cd")) for d in data["series"]]
     figures = []
-    with np.errstate(all="ignore"):
-        for res in ens.members:
-            drift, E, err = energy_drift(problem, res)
-            cd, pos, vel = constraint_drift(problem, res)
-            lam = _multipliers(problem, res)
-            series.append((E, err, pos, vel, lam, drift, cd))
     rel_csv = f"simulations/{spec.name}.csv"
     _write_csv(staging / rel_csv, problem, ens.members, [s[:5] for s in series])
     rec = ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note)
@@ -101,10 +113,14 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     if ctx.draw:
         from .plots import ensemble_figures
         idx = rec["ensemble"]["plotted_index"]
-        figures = ensemble_figures(staging, spec.name, problem, ens.members, [s[1] for s in series],
-                                   [np.max(np.abs(np.hstack((s[2], s[3]))), axis=1) if s[2].size or s[3].size
-                                    else None for s in series], idx, rec["ensemble"]["worst_member"],
-                                   colour=_colour(spec))
+        stages = getattr(ctx, "stages", None)
+        figures = through_figures(
+            stages, "simulation", spec.name,
+            lambda: ensemble_figures(staging, spec.name, problem, ens.members, [s[1] for s in series],
+                                     [np.max(np.abs(np.hstack((s[2], s[3]))), axis=1) if s[2].size or s[3].size
+                                      else None for s in series], idx, rec["ensemble"]["worst_member"],
+                                     colour=_colour(spec)),
+            staging, data=stages.key("simulation", spec.name) if stages is not None else None)
         ctx.figures.extend(figures)
     rec["ensemble"].pop("plotted_index")
     fig_s = time.perf_counter() - t_fig

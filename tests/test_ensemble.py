@@ -419,3 +419,26 @@ def test_an_ensemble_cannot_be_swept_or_claimed_as_one_motion(tmp_path):
     msgs = {q.path: q.message for q in problems}
     assert "is an ensemble" in msgs["sweeps[0].simulation"]
     assert any("is an ensemble" in m and "trajectory" in m for m in msgs.values())
+
+
+def test_an_unchanged_ensemble_is_reused_from_the_stage_cache(tmp_path, monkeypatch):
+    from click.testing import CliRunner
+
+    from nhstudy.cli import main
+    monkeypatch.setenv("NHSTUDY_CACHE", str(tmp_path / "cache"))
+    monkeypatch.delenv("NHSTUDY_NO_CACHE", raising=False)
+    (tmp_path / "fall.yaml").write_text(FALL)
+    p = tmp_path / "s.yaml"
+    p.write_text(FALL_STUDY)
+    outs = []
+    for k in range(2):
+        res = CliRunner().invoke(main, ["run", "--format", "html,json", "--out", str(tmp_path / f"o{k}"), str(p)])
+        assert res.exit_code == 1, res.output
+        outs.append((res.output, json.loads((tmp_path / f"o{k}" / "results.json").read_text())))
+    assert "cloud: an ensemble of 4 initial states (DOP853, t_end = 6): reused from the cache" in outs[1][0]
+    first, second = (o[1]["simulations"]["cloud"] for o in outs)
+    assert first == second                     # the stored wall time included: nothing recomputed
+    assert (tmp_path / "o0" / "simulations" / "cloud.csv").read_text() == \
+        (tmp_path / "o1" / "simulations" / "cloud.csv").read_text()
+    assert {f["svg"] for f in outs[0][1]["figures"]} == {f["svg"] for f in outs[1][1]["figures"]}
+    assert all((tmp_path / "o1" / f["svg"]).is_file() for f in outs[1][1]["figures"])

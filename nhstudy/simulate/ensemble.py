@@ -198,6 +198,18 @@ class EnsembleResult:
     def failed(self):
         return [j for j, r in enumerate(self.members) if not r.ok]
 
+    def to_data(self) -> dict:
+        """Plain data (what the stage cache stores): the members as SimResult data."""
+        return {"name": self.name, "method": self.method, "members": [r.to_data() for r in self.members],
+                "mode": self.mode, "note": self.note, "nsteps": self.nsteps, "batch_calls": self.batch_calls,
+                "wall_s": self.wall_s, "extra": dict(self.extra)}
+
+    @classmethod
+    def from_data(cls, data: dict) -> "EnsembleResult":
+        return cls(data["name"], data["method"], [SimResult.from_data(m) for m in data["members"]], data["mode"],
+                   note=data.get("note", ""), nsteps=data.get("nsteps", 0), batch_calls=data.get("batch_calls", 0),
+                   wall_s=data.get("wall_s", 0.0), extra=dict(data.get("extra") or {}))
+
 
 def integrate_ensemble(problem, spec, X0, *, progress=None, max_steps=None, wall_seconds=None) -> EnsembleResult:
     """Integrate every member of the ensemble ``spec`` from the rows of ``X0`` (members x 2n)."""
@@ -224,12 +236,13 @@ def integrate_ensemble(problem, spec, X0, *, progress=None, max_steps=None, wall
 
 
 class _Member:
-    __slots__ = ("ts", "ys", "status", "message", "t_stopped", "nfev", "steps")
+    __slots__ = ("ts", "ys", "status", "message", "t_stopped", "nfev", "steps", "wall_limited")
 
     def __init__(self, t0, y0):
         self.ts, self.ys = [t0], [y0]
         self.status, self.message, self.t_stopped = "ok", None, None
         self.nfev, self.steps = 0, 0
+        self.wall_limited = False
 
     def fail(self, t, y, message):
         self.status, self.message, self.t_stopped = "failed", message, float(t)
@@ -310,6 +323,9 @@ def _batched(problem, spec, X0, progress, max_steps, wall_seconds, started):
                    f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall time, the limit of one "
                    f"simulation (--time-limit)")
             Y = solver.y.reshape(-1, d)
+            limited = steps < max_steps           # the wall time: depends on the machine, never reused
+            for j in active:
+                mem[j].wall_limited = limited
             active = drop(list(range(active.size)), solver.t, Y, lambda r: msg)
             break
         t_prev, Y_prev = solver.t, solver.y.reshape(-1, d).copy()
@@ -385,6 +401,8 @@ def _batched(problem, spec, X0, progress, max_steps, wall_seconds, started):
                       nfev=m.nfev, nsteps=m.steps, wall_s=wall / M, t_stopped=m.t_stopped, stabilize="none")
         r.extra["steps"] = m.steps
         r.extra["step_drift"] = drift.record(j)
+        if m.wall_limited:
+            r.extra["wall_limited"] = True
         results.append(r)
     if progress is not None:
         progress(1.0)
