@@ -88,8 +88,8 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=2)
     args = ap.parse_args(argv)
     rows = []
-    head = ("| system (n, m) | method, rtol | members (varied) | serial [ms/IC] | batched [ms/IC] | ratio serial/batched "
-            "| steps: serial sum / longest member / batch | max final diff [rtol] |")
+    head = ("| system (n, m) | method, rtol | members (varied) | serial [ms/IC] | batched [ms/IC] "
+            "| ratio serial/batched | steps: serial sum / longest member / batch | max final diff [rtol] |")
     print(head)
     print("|---|---|---|---|---|---|---|---|")
     lines = []

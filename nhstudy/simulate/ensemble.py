@@ -17,9 +17,10 @@ the whole stacked vector, so one hard member among 99 easy ones would have its e
 with theirs (a tolerance about sqrt(M) times looser). Here each member's error is measured with the
 norm a single run of it uses (its own RMS over its 2n + 1 components, scaled by its own
 atol + rtol |y|; for DOP853 the same 5th/3rd-order combination), a step is accepted only if every
-member's norm is below 1, and the next step is sized from the largest. So every member meets rtol
-and atol at every step as a single run of it would, with steps never longer than its own: at least
-as accurate, never less (tests/test_ensemble.py checks both).
+member's norm is below 1, and the next step is sized from the largest. So every accepted step
+passes each member's own error test (rtol, atol), as a single run's steps do, and is sized for the
+member that needs the smallest; a member is as accurate as when it runs alone, or more
+(tests/test_ensemble.py checks the norms block by block, and a hard member among easy ones).
 
 *Failures.* A member that fails (a singular matrix in a stage, a state that is not finite, leaving
 the domain of the equations, a step size that collapses because of it) is recorded as failed with
