@@ -224,7 +224,7 @@ def test_the_batched_ensemble_agrees_with_serial_runs(coin):
         assert np.all(np.abs(s.X - b.X) <= bound), (j, np.max(np.abs(s.X - b.X) / bound))
         # and in fact far closer than that bound
         assert np.max(np.abs(s.X - b.X)) < 1e3 * spec.rtol * max(1.0, np.max(np.abs(s.X)))
-        assert b.nsteps >= s.nsteps * 0.5          # the batch never takes longer steps than a member needs
+        assert b.nsteps == ens.nsteps              # the members share the batch's steps
     # each member's drift measured at the batch's every step and sample
     assert all(r.extra["step_drift"]["steps"] == ens.nsteps for r in ens.members)
 
