@@ -310,11 +310,57 @@ class NumericProblem:
         res[n:] = self._solve(K, r, t, x)[:n]     # LU: an indefinite M is solved; a singular one raises
         return res
 
-    def rhs_many(self, t, X) -> np.ndarray:
-        """rhs at many states: X has one state per row; t a scalar or one time per row."""
+    def rhs_many(self, t, X, singular="raise") -> np.ndarray:
+        """rhs at many states: X has one state per row; t a scalar or one time per row.
+
+        One call of the compiled core and one of the unrolled solve over all rows (symengine loops
+        over them natively: ~0.1 us a state against ~3 us for :meth:`rhs`); rows whose pivot flags
+        say the unrolled factorization is not to be trusted are solved by LU, one by one, as
+        :meth:`rhs` does. ``singular="raise"`` raises SingularSystemError for a singular row;
+        ``"nan"`` fills that row with NaN instead (an ensemble finds which member failed and why by
+        calling :meth:`rhs` on it)."""
+        X = np.asarray(X, dtype=float)
+        if X.ndim != 2:
+            X = np.atleast_2d(X)
+        N, n, m = X.shape[0], self.n, self.m
+        if X.shape[1] != 2 * n:
+            self._point(0.0, X)                     # raises the message that names the state
+        self.counters["rhs"] += N
+        # the points built in place (np.broadcast_to and concatenate cost more than the native calls)
+        pts = np.empty((N, 1 + 2 * n + len(self.runtime)))
+        pts[:, 0] = t
+        pts[:, 1:1 + 2 * n] = X
+        pts[:, 1 + 2 * n:] = self._pvals
+        ts = pts[:, 0]
+        out = self._core(pts)
+        res = np.empty((N, 2 * n))
+        res[:, :n] = out[:, :n]
+        if self._unrolled is not None and N:
+            sol = self._unrolled._f(out)
+            with np.errstate(invalid="ignore"):
+                ok = (sol[:, n + m] > SINGULAR_RTOL) & (sol[:, n + m + 1] > SINGULAR_RTOL)
+            if ok.all():
+                res[:, n:] = sol[:, :n]
+                return res
+            res[ok, n:] = sol[ok, :n]
+        else:
+            ok = np.zeros(N, dtype=bool)
+        for i in np.flatnonzero(~ok):
+            _, K, r = self._split(out[i])
+            try:
+                res[i, n:] = self._solve(K, r, ts[i], X[i])[:n]
+            except SingularSystemError:
+                if singular == "raise":
+                    raise
+                res[i] = np.nan
+        return res
+
+    def energy_many(self, t, X) -> np.ndarray:
+        """The energy at many states (one per row of X), one compiled call."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        ts = np.broadcast_to(np.asarray(t, dtype=float), X.shape[:1])
-        return np.array([self.rhs(ts[i], X[i]) for i in range(X.shape[0])]).reshape(X.shape[0], 2 * self.n)
+        f = self._get("energy", lambda: self._compile([self.equations.energy]))
+        return np.asarray(f(self._point(np.broadcast_to(np.asarray(t, dtype=float), X.shape[:1]), X)),
+                          dtype=float).reshape(X.shape[0])
 
     def multipliers(self, t, x) -> np.ndarray:
         """lambda in M u' = f + A^T lambda (the symmetric K solves for -lambda)."""
