@@ -21,7 +21,7 @@ from .numeric import SingularSystemError
 from .simulate.system import energy_balance_terms, project_state
 
 __all__ = ["energy_series", "energy_drift", "constraint_series", "constraint_drift", "explicit_time", "balance_note",
-           "formulation_agreement", "random_admissible_states", "check_record"]
+           "formulation_agreement", "random_admissible_states", "check_record", "multipliers_along", "energy_growth"]
 
 
 def explicit_time(equations):
@@ -145,3 +145,22 @@ def check_record(name, measured, limit, applicable=True, note=None):
     return rec
 
 
+def multipliers_along(problem, result):
+    """The multipliers at every sample of a simulation result (NaN where the system is singular)."""
+    out = []
+    for t, x in zip(result.t, result.X):
+        try:
+            out.append(problem.multipliers(t, x))
+        except (SingularSystemError, np.linalg.LinAlgError, ValueError):
+            out.append(np.full(problem.m, np.nan))
+    return np.array(out).reshape(len(result.t), problem.m)
+
+
+def energy_growth(t, err):
+    """max energy error over the last 90 % of the run divided by that over the first 10 %."""
+    if len(t) < 20:
+        return None
+    cut = t[0] + 0.1 * (t[-1] - t[0])
+    early = float(np.max(err[t <= cut]))
+    late = float(np.max(err[t > cut]))
+    return late / early if early > 0 else None

@@ -154,34 +154,13 @@ def _write_csv(path: Path, problem, result, E, err, pos, vel, lam):
             w.writerow([f"{v:.17g}" for v in row])
 
 
-def _multipliers(problem, result):
-    from .numeric import SingularSystemError
-    out = []
-    for t, x in zip(result.t, result.X):
-        try:
-            out.append(problem.multipliers(t, x))
-        except (SingularSystemError, np.linalg.LinAlgError, ValueError):
-            out.append(np.full(problem.m, np.nan))
-    return np.array(out).reshape(len(result.t), problem.m)
-
-
 def _finite(v):
     v = float(v)
     return v if np.isfinite(v) else None
 
 
-def _energy_growth(t, err):
-    """max energy error over the last 90 % of the run divided by that over the first 10 %."""
-    if len(t) < 20:
-        return None
-    cut = t[0] + 0.1 * (t[-1] - t[0])
-    early = float(np.max(err[t <= cut]))
-    late = float(np.max(err[t > cut]))
-    return late / early if early > 0 else None
-
-
 def _simulate_all(ctx, progress, staging: Path):
-    from .checks import balance_note, constraint_drift, energy_drift, explicit_time
+    from .checks import balance_note, constraint_drift, energy_drift, energy_growth, explicit_time, multipliers_along
     from .plots import comparison_figure, simulation_figures
     from .simulate import SimResult, integrate
     from .simulate.stepdrift import drift_where
@@ -192,7 +171,7 @@ def _simulate_all(ctx, progress, staging: Path):
     note = balance_note(ctx.derivation.primary)
     for spec in study.simulations:
         if spec.is_ensemble:       # initial: a list or a grid, integrated as one batch
-            from .ensemble_stage import simulate_ensemble
+            from .simulate.ensemble_stage import simulate_ensemble
             records[spec.name], failed, (label, curve), fig = simulate_ensemble(ctx, spec, progress, staging,
                                                                                 timed, note)
             checks += failed
@@ -208,7 +187,7 @@ def _simulate_all(ctx, progress, staging: Path):
             with np.errstate(all="ignore"):   # a motion that blew up: its figures are not finite, and say so
                 drift, E, err = energy_drift(problem, res)
                 cd, pos, vel = constraint_drift(problem, res)
-                lam = _multipliers(problem, res)
+                lam = multipliers_along(problem, res)
             return {"result": res.to_data(), "drift": drift, "E": E, "err": err, "cd": cd, "pos": pos,
                     "vel": vel, "lam": lam}
 
@@ -234,7 +213,7 @@ def _simulate_all(ctx, progress, staging: Path):
                "step": res.step, "energy_drift": _finite(drift), "constraint_drift": _finite(cd["max"]),
                "position_drift": _finite(cd["position"]), "velocity_drift": _finite(cd["velocity"]),
                "energy_initial": _finite(E[0]), "work_final": _finite(res.W[-1]),
-               "energy_growth": _energy_growth(res.t, err),
+               "energy_growth": energy_growth(res.t, err),
                "initial": dict(zip(problem.state_names, map(float, x0))),
                "parameters": dict(spec.parameters), "csv": rel_csv,
                "message": res.message or "reached t_end", "energy_quantity": problem.equations.energy_kind,

@@ -78,10 +78,9 @@ def _colour(spec):
 def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     """(record, checks, (label, (t, err))) of the ensemble ``spec``; the members' results are kept in
     ``ctx.simulations[spec.name]["ensemble"]``."""
-    from .cache.stages import through, through_figures
-    from .checks import constraint_drift, energy_drift
-    from .run import _multipliers
-    from .simulate.ensemble import EnsembleResult, integrate_ensemble
+    from ..cache.stages import through, through_figures
+    from ..checks import constraint_drift, energy_drift, multipliers_along
+    from .ensemble import EnsembleResult, integrate_ensemble
     state = ctx.simulations[spec.name]
     problem, X0 = state["problem"], state["members"]
     head = f"{spec.name}: an ensemble of {len(X0)} initial states ({spec.method}, t_end = {spec.t_end:g})"
@@ -94,7 +93,7 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
             for res in ens.members:
                 drift, E, err = energy_drift(problem, res)
                 cd, pos, vel = constraint_drift(problem, res)
-                lam = _multipliers(problem, res)
+                lam = multipliers_along(problem, res)
                 series.append({"E": E, "err": err, "pos": pos, "vel": vel, "lam": lam, "drift": drift, "cd": cd})
         return {"ensemble": ens.to_data(), "series": series}
 
@@ -111,7 +110,7 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     rec = ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note)
     t_fig = time.perf_counter()
     if ctx.draw:
-        from .plots import ensemble_figures
+        from ..plots import ensemble_figures
         idx = rec["ensemble"]["plotted_index"]
         stages = getattr(ctx, "stages", None)
         figures = through_figures(
@@ -146,9 +145,9 @@ def _num(v):
 
 
 def ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note):
-    from .run import _energy_growth
-    from .simulate.ensemble import member_label
-    from .simulate.stepdrift import drift_where
+    from ..checks import energy_growth
+    from .ensemble import member_label
+    from .stepdrift import drift_where
     members = ens.members
     M = len(members)
     failed = ens.failed
@@ -199,7 +198,7 @@ def ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note):
            "energy_drift": worst_of(edrift), "constraint_drift": worst_of(cdrift),
            "position_drift": worst_of([s[6]["position"] for s in series]),
            "velocity_drift": worst_of([s[6]["velocity"] for s in series]),
-           "energy_initial": _num(E[0]), "work_final": _num(res.W[-1]), "energy_growth": _energy_growth(res.t, err),
+           "energy_initial": _num(E[0]), "work_final": _num(res.W[-1]), "energy_growth": energy_growth(res.t, err),
            "initial": dict(zip(problem.state_names, map(float, X0[worst]))), "parameters": dict(spec.parameters),
            "csv": rel_csv, "message": message, "energy_quantity": problem.equations.energy_kind,
            "drift_measured_at": where}
