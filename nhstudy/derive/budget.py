@@ -129,6 +129,13 @@ def _on_alarm(signum, frame):
         return
     d = expired[0]                       # the outermost: a stage beats a local budget inside it
     if d.foreign is not None:
+        # someone else's timer is due: it fires once (again after its interval, if it has one), so
+        # giving the timer back later does not arm an alarm that has already gone off
+        if d.interval > 0:
+            d.at = now + d.interval
+        else:
+            _active.remove(d)
+        _arm()
         if callable(d.foreign):
             d.foreign(signum, frame)
         return
