@@ -55,20 +55,73 @@ def _ziamath():
 LINE_WIDTH_PX = 590.0
 
 
-@lru_cache(maxsize=8192)
-def _svg(latex: str, display: bool) -> tuple[str, float, float, float] | None:
-    """(svg text, width, height, descent) of a formula drawn by ziamath, or None. Memoized: ziamath
-    takes up to seconds for one large formula, and reports repeat formulas (a claim's and the tool's
-    form, a line that fits on its own)."""
+def _unwrap_top_row(mathml: str) -> str:
+    """``<math><mrow>…</mrow></math>`` → ``<math>…</math>``: the same formula (one row holding
+    another is that row). ziamath lays out every row's children twice, once to measure them without
+    stretchy brackets, so the outer row latex2mathml writes doubles the work for the whole formula;
+    the drawing is identical without it (checked on every formula of the bundled reports)."""
+    head = mathml.find(">") + 1
+    if not mathml.startswith("<mrow>", head) or not mathml.endswith("</mrow></math>"):
+        return mathml
+    depth = 0
+    for m in re.finditer(r"<(/?)mrow\b[^>]*?(/?)>", mathml):
+        if m.group(2):
+            continue                                # <mrow/>
+        depth += -1 if m.group(1) else 1
+        if depth == 0:
+            if m.end() != len(mathml) - len("</math>"):
+                return mathml                       # the first row closes before the end
+            return mathml[:head] + mathml[head + len("<mrow>"):m.start()] + "</math>"
+    return mathml
+
+
+def _draw_svg(latex: str, display: bool) -> str:
+    """ziamath's SVG text of a formula; "" if it cannot be drawn."""
     zm = _ziamath()
     if zm is None:
-        return None
+        return ""
     try:
-        mathml = convert_mathml(unstretch(latex), display)
+        mathml = _unwrap_top_row(convert_mathml(unstretch(latex), display))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
-            svg = zm.Math(mathml, size=DISPLAY_SIZE if display else INLINE_SIZE).svg()
+            return zm.Math(mathml, size=DISPLAY_SIZE if display else INLINE_SIZE).svg()
     except Exception:
+        return ""
+
+
+@lru_cache(maxsize=1)
+def _versions() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    out = []
+    for name in ("ziamath", "ziafont", "latex2mathml"):
+        try:
+            out.append(f"{name} {version(name)}")
+        except PackageNotFoundError:
+            out.append(f"{name} -")
+    return ", ".join(out)
+
+
+def _drawn_svg(latex: str, display: bool) -> str:
+    """:func:`_draw_svg`, from the disk cache when this formula was drawn before by the same code and
+    the same ziamath (nhstudy.cache; off with NHSTUDY_NO_CACHE=1)."""
+    if _ziamath() is None:
+        return ""
+    from ..cache import cached_result
+    return cached_result("formula_svg", lambda: _draw_svg(latex, display), code=_DRAWING_CODE,
+                         latex=latex, display=bool(display), engine=_versions())
+
+
+# the files whose code decides how a formula is drawn (a change to them redraws every formula)
+_DRAWING_CODE = ("report/pdf.py", "report/mathml.py")
+
+
+@lru_cache(maxsize=8192)
+def _svg(latex: str, display: bool) -> tuple[str, float, float, float] | None:
+    """(svg text, width, height, descent) of a formula drawn by ziamath, or None. Memoized here and
+    on disk: ziamath takes up to seconds for one large formula, and reports repeat formulas (a
+    claim's and the tool's form, a line that fits on its own, the same equations run after run)."""
+    svg = _drawn_svg(latex, display)
+    if not svg:
         return None
     box = re.search(r'viewBox="([-\d.e]+) ([-\d.e]+) ([-\d.e]+) ([-\d.e]+)"', svg)
     if not box:
@@ -77,19 +130,29 @@ def _svg(latex: str, display: bool) -> tuple[str, float, float, float] | None:
     return svg, w, h, h + miny                  # the baseline is at y = 0
 
 
-def _img(drawn, latex: str, cls: str) -> str:
-    svg, w, h, descent = drawn
+def _attrs(drawn, latex: str, cls: str) -> str:
+    _, w, h, descent = drawn
     style = f' style="width:{w:.2f}px;height:{h:.2f}px;vertical-align:{-descent:.2f}px"' if w else ""
-    data = base64.b64encode(svg.encode("utf-8")).decode("ascii")
-    return (f'<img class="{cls}" alt="{escape(latex)}"{style} '
-            f'src="data:image/svg+xml;base64,{data}">')
+    return f'class="{cls}" alt="{escape(latex)}"{style}'
+
+
+def _img(drawn, latex: str, cls: str, layer=None) -> str:
+    """The ``<img>`` of one drawn formula: the SVG as a data URI, or, with a :class:`FormulaLayer`,
+    an empty picture of the same size that the layer draws into the PDF."""
+    attrs = _attrs(drawn, latex, cls)
+    if layer is not None:
+        placed = layer.img(drawn[0], attrs)
+        if placed is not None:
+            return placed
+    data = base64.b64encode(drawn[0].encode("utf-8")).decode("ascii")
+    return f'<img {attrs} src="data:image/svg+xml;base64,{data}">'
 
 
 TALL = (r"\frac", r"\begin", r"\sqrt", r"\sum", r"\int", r"\dfrac")
 
 
 def unstretch(latex: str) -> str:
-    """``\left( … \right)`` around content with nothing taller than a letter (no fraction, root,
+    r"""``\left( … \right)`` around content with nothing taller than a letter (no fraction, root,
     matrix) becomes plain ( … ): such brackets would not grow anyway, and ziamath's stretchy
     brackets cost seconds in a deeply nested formula (sympy's printer writes them everywhere)."""
     out = list(latex)
@@ -144,42 +207,58 @@ def _estimated_px(latex: str) -> float:
         return 0.0
 
 
-@lru_cache(maxsize=4096)
-def latex_to_svg_img(latex: str, display: bool = False) -> Markup:
-    """An ``<img>`` with the formula drawn as SVG (display formulas wider than the text are
-    broken into lines at top-level + and −); the LaTeX source if it cannot be drawn."""
+def formula_layout(latex: str, display: bool = False) -> list[tuple[str, tuple]] | None:
+    """The drawn lines of a formula, [(latex of the line, drawing)], one line unless a display
+    formula is wider than the text (then broken at top-level + and −); None if it cannot be drawn."""
     if display and _estimated_px(latex) > 1.5 * LINE_WIDTH_PX:
         # surely too wide: go to the lines at once instead of drawing the whole of it first
         lines = _lines(latex)
         if lines and len(lines) > 1:
-            parts = [_img(d, src, "math display" + (" cont" if k else "")) for k, (src, d) in enumerate(lines)]
-            return Markup('<span class="multline">' + "".join(parts) + "</span>")
+            return lines
     drawn = _svg(latex, display)
     if drawn is None:
-        return fallback(latex, display)
+        return None
     if display and drawn[1] > LINE_WIDTH_PX:
         lines = _lines(latex)
         if lines and len(lines) > 1:
-            parts = [_img(d, src, "math display" + (" cont" if k else "")) for k, (src, d) in enumerate(lines)]
-            return Markup('<span class="multline">' + "".join(parts) + "</span>")
-    return Markup(_img(drawn, latex, "math display" if display else "math"))
+            return lines
+    return [(latex, drawn)]
+
+
+def formula_markup(layout, latex: str, display: bool, layer=None) -> Markup:
+    """The HTML of a formula laid out by :func:`formula_layout` (its LaTeX source if it could not be
+    drawn); with ``layer``, placeholders that the layer draws into the PDF."""
+    if layout is None:
+        return fallback(latex, display)
+    if len(layout) == 1:
+        return Markup(_img(layout[0][1], latex, "math display" if display else "math", layer))
+    parts = [_img(d, src, "math display" + (" cont" if k else ""), layer) for k, (src, d) in enumerate(layout)]
+    return Markup('<span class="multline">' + "".join(parts) + "</span>")
+
+
+@lru_cache(maxsize=4096)
+def latex_to_svg_img(latex: str, display: bool = False) -> Markup:
+    """An ``<img>`` with the formula drawn as SVG (display formulas wider than the text are
+    broken into lines at top-level + and −); the LaTeX source if it cannot be drawn."""
+    return formula_markup(formula_layout(latex, display), latex, display)
 
 
 def _draw(item):
-    """Worker: one formula as its ``<img>`` markup (str: Markup does not cross processes as such)."""
+    """Worker: one formula's layout (plain tuples: they cross processes)."""
     latex, display = item
-    return str(latex_to_svg_img(latex, display))
+    return formula_layout(latex, display)
 
 
 def draw_all(formulas, workers: int | None = None) -> dict:
-    """{(latex, display): Markup} for every formula, drawn in parallel processes (ziamath is pure
-    Python and takes up to a second for a large formula; each formula is independent, and drawing
-    the same formula twice gives the same SVG, so the PDF does not depend on how the work is split)."""
+    """{(latex, display): layout} (see :func:`formula_layout`) for every formula, drawn in parallel
+    processes (ziamath is pure Python and takes up to a second for a large formula; each formula is
+    independent, and drawing the same formula twice gives the same SVG, so the PDF does not depend
+    on how the work is split)."""
     import os
     items = sorted(set(formulas))
     workers = workers if workers is not None else min(len(items) // 8, os.cpu_count() or 1, 4)
     if workers <= 1:
-        return {it: latex_to_svg_img(*it) for it in items}
+        return {it: formula_layout(*it) for it in items}
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     try:
@@ -190,28 +269,35 @@ def draw_all(formulas, workers: int | None = None) -> dict:
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             drawn = list(pool.map(_draw, items, chunksize=max(1, len(items) // (4 * workers))))
     except (OSError, RuntimeError):          # no processes to be had: draw them here
-        return {it: latex_to_svg_img(*it) for it in items}
-    return {it: Markup(d) for it, d in zip(items, drawn)}
+        return {it: formula_layout(*it) for it in items}
+    return dict(zip(items, drawn))
 
 
 def write_pdf(results: dict, out_dir: Path, path: Path) -> Path:
     reason = pdf_available()
     if reason:
         raise PDFUnavailable(reason)
+    from .pdfmath import FormulaLayer
     wanted = []                              # a first pass only collects the formulas
 
     def collect(latex, display=False):
         wanted.append((latex, bool(display)))
         return Markup("")
     render_html(results, out_dir, math=collect, pdf=True)
-    drawn = draw_all(wanted)
-    html = render_html(results, out_dir, math=lambda latex, display=False: drawn.get(
-        (latex, bool(display))) or latex_to_svg_img(latex, bool(display)), pdf=True)
-    return html_to_pdf(html, out_dir, path)
+    layouts = draw_all(wanted)
+    layer = FormulaLayer()
+
+    def place(latex, display=False):
+        key = (latex, bool(display))
+        layout = layouts[key] if key in layouts else formula_layout(*key)
+        return formula_markup(layout, latex, bool(display), layer)
+    html = render_html(results, out_dir, math=place, pdf=True)
+    return html_to_pdf(html, out_dir, path, finisher=layer.finish)
 
 
-def html_to_pdf(html: str, base_dir: Path, path: Path) -> Path:
-    """Typeset an HTML string (formulas already SVG, see :func:`latex_to_svg_img`) into ``path``."""
+def html_to_pdf(html: str, base_dir: Path, path: Path, finisher=None) -> Path:
+    """Typeset an HTML string (formulas already SVG, see :func:`latex_to_svg_img`, or placeholders
+    that ``finisher``, a :class:`~.pdfmath.FormulaLayer`'s, draws) into ``path``."""
     reason = pdf_available()
     if reason:
         raise PDFUnavailable(reason)
@@ -222,7 +308,7 @@ def html_to_pdf(html: str, base_dir: Path, path: Path) -> Path:
     logging.getLogger("weasyprint").setLevel(logging.ERROR)
     logging.getLogger("fontTools").setLevel(logging.ERROR)
     doc = weasyprint.HTML(string=html, base_url=str(Path(base_dir).resolve()) + "/")
-    doc.write_pdf(str(path))
+    doc.write_pdf(str(path), finisher=finisher)
     return path
 
 
