@@ -11,6 +11,7 @@ from jinja2 import ChainableUndefined, Environment, FileSystemLoader, StrictUnde
 from markupsafe import Markup
 
 from ..resources import resource_dir
+from .figures import svg_picture
 from .fmt import BADGE_CLASS, human, num, seconds
 from .mathml import latex_to_mathml
 from .sections import build_context
@@ -42,7 +43,7 @@ def environment() -> Environment:
                       autoescape=select_autoescape(default=True, default_for_string=True),
                       undefined=StrictUndefined if strict else ChainableUndefined,
                       trim_blocks=False, lstrip_blocks=False)
-    env.globals.update(num=num, seconds=seconds, human=human,
+    env.globals.update(num=num, seconds=seconds, human=human, svg_picture=svg_picture,
                        badge_class=lambda w: BADGE_CLASS.get(str(w), "neutral"))
     env.filters["datetime"] = _datetime
     return env
