@@ -359,6 +359,10 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
               command=None, workers=None, scheduler=None) -> RunOutcome:
     """Run a study (a path or a bundled study's name). Raises InputError for invalid input."""
     from .study import load_study
+    if formats and "pdf" in formats:           # asked for explicitly: no run whose PDF cannot be made
+        from .report.pdf import pdf_available
+        if reason := pdf_available():
+            raise InputError([Problem("--format", "pdf", reason)])
     progress = _Progress(quiet, stream)
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     t0 = time.perf_counter()

@@ -13,15 +13,20 @@ __all__ = ["report"]
 
 @click.command(name="report")
 @click.argument("results_dir", type=click.Path(file_okay=False, path_type=Path))
-@click.option("--format", "fmt", default="html,pdf", show_default=True, help="Comma-separated: html, pdf.")
+@click.option("--format", "fmt", default=None, help="Comma-separated: html, pdf.  [default: html,pdf]")
 def report(results_dir, fmt):
     """Render report.html / report.pdf in RESULTS_DIR from its results.json (no computation)."""
     from . import write_report
-    formats = {f.strip().lower() for f in fmt.split(",") if f.strip()}
+    formats = {f.strip().lower() for f in (fmt or "html,pdf").split(",") if f.strip()}
     bad = sorted(formats - {"html", "pdf"})
     if bad:
         click.echo(f"error: --format: unknown format(s) {', '.join(bad)}; expected html, pdf", err=True)
         sys.exit(2)
+    if fmt and "pdf" in formats:                # asked for explicitly: nothing is rendered without it
+        from .pdf import pdf_available
+        if reason := pdf_available():
+            click.echo(f"error: --format pdf: {reason}", err=True)
+            sys.exit(2)
     path = results_dir / "results.json"
     try:
         results = json.loads(path.read_text(encoding="utf-8"))
