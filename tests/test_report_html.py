@@ -236,6 +236,25 @@ def test_inlined_svg_loses_scripts_outside_links_and_global_styles():
     assert 'viewBox="0 0 10 5"' in out and out.startswith("<svg")
 
 
+def test_the_pdf_takes_each_figure_as_a_picture_of_the_same_svg(tmp_path):
+    # the HTML report inlines a figure; the PDF's HTML has it as an <img> of the same cleaned SVG,
+    # which WeasyPrint parses apart instead of styling each element as part of the page
+    import base64
+    from nhstudy.report.html import render_html
+    svg = ('<svg width="10pt" height="5pt"><style>*{stroke:red}</style>'
+           '<g id="a"><path d="M 0 0 L 10 5" style="fill:none"/></g></svg>')
+    (tmp_path / "f.svg").write_text(svg)
+    rec = {"figures": [{"section": "simulations", "key": "a", "title": "a line", "svg": "f.svg", "png": None}],
+           "simulations": {"a": {"status": "ok", "energy_drift": 1e-12}}}
+    html, pdf = (render_html(copy.deepcopy(rec), tmp_path, pdf=p) for p in (False, True))
+    inline = re.search(r"<svg\b.*?</svg>", html, re.S).group(0)
+    assert "<svg" not in pdf.split("</style>")[-1]
+    img = [a for t, a in _tags(pdf) if t == "img" and a.get("class") == "figure-svg"]
+    assert len(img) == 1 and img[0]["alt"] == "a line"
+    picture = base64.b64decode(img[0]["src"].split(",", 1)[1]).decode()
+    assert picture == inline.replace("<svg", '<svg xmlns="http://www.w3.org/2000/svg"', 1)
+
+
 def test_a_matplotlib_svg_is_inlined(tmp_path):
     mpl = pytest.importorskip("matplotlib")
     mpl.use("Agg")

@@ -255,7 +255,7 @@ def draw_all(formulas, workers: int | None = None) -> dict:
     independent, and drawing the same formula twice gives the same SVG, so the PDF does not depend
     on how the work is split)."""
     import os
-    items = sorted(set(formulas))
+    items = sorted(set(formulas), key=lambda it: (-len(it[0]), it))     # the longest (slowest) first
     workers = workers if workers is not None else min(len(items) // 8, os.cpu_count() or 1, 4)
     if workers <= 1:
         return {it: formula_layout(*it) for it in items}
@@ -267,7 +267,7 @@ def draw_all(formulas, workers: int | None = None) -> dict:
         ctx = None
     try:
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-            drawn = list(pool.map(_draw, items, chunksize=max(1, len(items) // (4 * workers))))
+            drawn = list(pool.map(_draw, items))   # one by one: a few formulas take most of the time
     except (OSError, RuntimeError):          # no processes to be had: draw them here
         return {it: formula_layout(*it) for it in items}
     return dict(zip(items, drawn))

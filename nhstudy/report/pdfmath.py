@@ -217,8 +217,12 @@ class FormulaLayer:
     def _formula_ops(drawing, box, page_height, names, xobjects, pdf) -> str:
         import pydyf
         vx, vy, vw, vh = drawing.viewbox
-        x1, y1, x2, _ = box
-        k = (x2 - x1) / vw if vw else 1.0          # the picture may have been shrunk to fit
+        x1, y1, x2, y2 = box
+        # the picture may have been shrunk to fit: scale it into its box as an SVG viewBox is
+        # (preserveAspectRatio xMidYMid meet)
+        k = min((x2 - x1) / vw, (y2 - y1) / vh) if vw > 0 and vh > 0 else 1.0
+        x1 += ((x2 - x1) - vw * k) / 2
+        y1 += ((y2 - y1) - vh * k) / 2
         a = _PT_PER_PX * k
         e = _PT_PER_PX * x1 - a * vx
         f = _PT_PER_PX * (page_height - y1) + a * vy
@@ -274,16 +278,22 @@ def _add_xobjects(pdf, xobjects) -> None:
     import pydyf
     seen = set()
     for number in pdf.pages["Kids"][::3]:
-        page = pdf.objects[number]
-        ref = page.get("Resources")
-        if isinstance(ref, bytes) and ref.endswith(b" R"):
-            resources = pdf.objects[int(ref.split()[0])]
-        else:
-            resources = ref
-        if id(resources) in seen or not isinstance(resources, dict):
+        resources = _resolve(pdf, pdf.objects[number].get("Resources"))
+        if id(resources) in seen:
             continue
         seen.add(id(resources))
-        xo = resources.get("XObject")
+        if not isinstance(resources, dict):
+            raise ValueError("a page without a resource dictionary: the formulas cannot be drawn")
+        xo = _resolve(pdf, resources.get("XObject"))
         if xo is None:
             resources["XObject"] = xo = pydyf.Dictionary()
+        if not isinstance(xo, dict):
+            raise ValueError("a page whose XObject resources are not a dictionary")
         xo.update(xobjects)
+
+
+def _resolve(pdf, value):
+    """An indirect reference (b"12 0 R") as the object it names; anything else as it is."""
+    if isinstance(value, bytes) and re.fullmatch(rb"\d+ 0 R", value):
+        return pdf.objects[int(value.split()[0])]
+    return value
