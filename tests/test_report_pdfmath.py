@@ -151,3 +151,29 @@ def test_formula_markup_with_a_layer_keeps_the_lines_of_a_long_formula():
     assert isinstance(html, Markup) and html.startswith('<span class="multline">')
     assert html.count("<img") == len(layout) == len(layer) > 1
     assert html.count('class="math display cont"') == len(layout) - 1
+
+
+@needs_pdf
+def test_a_pdf_the_layer_cannot_draw_into_is_made_with_svg_pictures_instead(tmp_path, monkeypatch):
+    import nhstudy.report.pdfmath as pdfmath
+    from nhstudy.report.example import sleigh_records
+    out = tmp_path / "rep"
+    results = sleigh_records(out)
+    P.write_pdf(results, out, tmp_path / "layer.pdf")
+
+    def broken(pdf, xobjects):
+        raise KeyError("Resources")
+    monkeypatch.setattr(pdfmath, "_add_xobjects", broken)
+    calls, real = [], P.html_to_pdf
+
+    def spy(html, base, path, finisher=None):
+        calls.append((finisher is not None,))
+        return real(html, base, path, finisher=finisher)
+    monkeypatch.setattr(P, "html_to_pdf", spy)
+    P.write_pdf(results, out, tmp_path / "fallback.pdf")
+    assert [c[0] for c in calls] == [True, False]   # the layer failed, then WeasyPrint drew the pictures
+
+    def text(name):
+        return subprocess.run(["pdftotext", "-layout", str(tmp_path / name), "-"], check=True,
+                              capture_output=True, text=True, timeout=60).stdout
+    assert text("fallback.pdf") == text("layer.pdf")

@@ -277,7 +277,7 @@ def write_pdf(results: dict, out_dir: Path, path: Path) -> Path:
     reason = pdf_available()
     if reason:
         raise PDFUnavailable(reason)
-    from .pdfmath import FormulaLayer
+    from .pdfmath import FormulaLayer, LayerFailed
     wanted = []                              # a first pass only collects the formulas
 
     def collect(latex, display=False):
@@ -292,7 +292,13 @@ def write_pdf(results: dict, out_dir: Path, path: Path) -> Path:
         layout = layouts[key] if key in layouts else formula_layout(*key)
         return formula_markup(layout, latex, bool(display), layer)
     html = render_html(results, out_dir, math=place, pdf=True)
-    return html_to_pdf(html, out_dir, path, finisher=layer.finish)
+    try:
+        return html_to_pdf(html, out_dir, path, finisher=layer.finish)
+    except LayerFailed:
+        # the formulas as SVG pictures that WeasyPrint draws itself: slower, the same pages
+        html = render_html(results, out_dir, pdf=True, math=lambda latex, display=False: formula_markup(
+            layouts.get((latex, bool(display))) or formula_layout(latex, bool(display)), latex, bool(display)))
+        return html_to_pdf(html, out_dir, path)
 
 
 def html_to_pdf(html: str, base_dir: Path, path: Path, finisher=None) -> Path:

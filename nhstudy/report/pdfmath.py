@@ -21,7 +21,7 @@ from functools import lru_cache
 
 from markupsafe import escape
 
-__all__ = ["FormulaDrawing", "parse_drawing", "FormulaLayer", "path_ops"]
+__all__ = ["FormulaDrawing", "parse_drawing", "FormulaLayer", "LayerFailed", "path_ops"]
 
 _SVG = "{http://www.w3.org/2000/svg}"
 _TOKEN = re.compile(r"[A-Za-z]|[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
@@ -32,6 +32,11 @@ _PT_PER_PX = 0.75
 
 class Unsupported(ValueError):
     """A picture with something this module does not draw (WeasyPrint draws it instead)."""
+
+
+class LayerFailed(RuntimeError):
+    """The formulas could not be drawn into this PDF (nothing was written; the caller may fall back
+    to pictures that WeasyPrint draws)."""
 
 
 def _n(v: float) -> str:
@@ -195,10 +200,17 @@ class FormulaLayer:
         return len(self._drawings)
 
     def finish(self, document, pdf) -> None:
-        """WeasyPrint finisher: draw every placed formula into its box on its page."""
-        import pydyf
+        """WeasyPrint finisher: draw every placed formula into its box on its page; raises
+        :class:`LayerFailed` (before anything is written) if the PDF is not as expected."""
         if not self._drawings:
             return
+        try:
+            self._finish(document, pdf)
+        except Exception as exc:      # a WeasyPrint or pydyf whose PDF objects look otherwise
+            raise LayerFailed(f"{type(exc).__name__}: {exc}") from exc
+
+    def _finish(self, document, pdf) -> None:
+        import pydyf
         names: dict[tuple, str] = {}            # glyph key -> XObject name
         xobjects = pydyf.Dictionary()
         kids = pdf.pages["Kids"][::3]
