@@ -2,10 +2,12 @@
 
 WeasyPrint renders HTML and CSS but not MathML, so for the PDF every formula is turned into an
 SVG picture by ziamath (pure Python; it reads LaTeX through latex2mathml and draws the glyphs
-of its bundled STIX Two Math font as paths, matrices and stretchy brackets included). The SVG
-goes in as an ``<img>`` data URI: vector in the PDF, with no id clashes between formulas.
-Both packages come with the ``pdf`` extra; without them the HTML is still written and the
-message says what to install.
+of its bundled STIX Two Math font as paths, matrices and stretchy brackets included), each
+distinct formula once, in parallel processes, memoized on disk. :func:`latex_to_svg_img` puts the
+SVG in as an ``<img>`` data URI; :func:`write_pdf` puts in an empty picture of the same size and
+lets a :class:`~.pdfmath.FormulaLayer` draw the glyphs into the finished PDF (each glyph outline
+once), which is what makes the report's PDF fast. Both packages come with the ``pdf`` extra;
+without them the HTML is still written and the message says what to install.
 """
 from __future__ import annotations
 
@@ -249,16 +251,27 @@ def _draw(item):
     return formula_layout(latex, display)
 
 
+# formulas are drawn here, shortest first, for this long before the rest goes to other processes:
+# all of them when they come from the disk cache (a re-run), where starting processes costs more
+SERIAL_BUDGET_S = 0.3
+
+
 def draw_all(formulas, workers: int | None = None) -> dict:
     """{(latex, display): layout} (see :func:`formula_layout`) for every formula, drawn in parallel
     processes (ziamath is pure Python and takes up to a second for a large formula; each formula is
     independent, and drawing the same formula twice gives the same SVG, so the PDF does not depend
     on how the work is split)."""
     import os
+    import time
     items = sorted(set(formulas), key=lambda it: (-len(it[0]), it))     # the longest (slowest) first
+    done = {}
+    start = time.perf_counter()
+    while items and time.perf_counter() - start < SERIAL_BUDGET_S:
+        it = items.pop()
+        done[it] = formula_layout(*it)
     workers = workers if workers is not None else min(len(items) // 8, os.cpu_count() or 1, 4)
-    if workers <= 1:
-        return {it: formula_layout(*it) for it in items}
+    if workers <= 1 or len(items) < 2:
+        return {**done, **{it: formula_layout(*it) for it in items}}
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     try:
@@ -269,8 +282,8 @@ def draw_all(formulas, workers: int | None = None) -> dict:
         with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
             drawn = list(pool.map(_draw, items))   # one by one: a few formulas take most of the time
     except (OSError, RuntimeError):          # no processes to be had: draw them here
-        return {it: formula_layout(*it) for it in items}
-    return dict(zip(items, drawn))
+        return {**done, **{it: formula_layout(*it) for it in items}}
+    return {**done, **dict(zip(items, drawn))}
 
 
 def write_pdf(results: dict, out_dir: Path, path: Path) -> Path:
