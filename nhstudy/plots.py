@@ -211,35 +211,23 @@ def ensemble_figures(out_dir, name, problem, members, energy_errs, residuals, in
     out_dir = Path(out_dir)
     M = len(members)
     label = problem.state_names[index]
-    figs = []
-    fig, ax = _figure(plt)
-    _member_lines(ax, members, [r.X[:, index] for r in members], worst)
-    _colourbar(fig, ax, M, colour)
-    ax.set_xlabel("t")
-    ax.set_ylabel(label)
-    ax.set_title(f"{name}: {label} of each of the {M} members")
-    ax.legend(fontsize=8)
-    figs.append(_save(fig, out_dir, f"{name}_ensemble_{_stem(label)}", "simulations", name,
-                      f"{label} of every member (red: the member with the worst drift)"))
-    fig, ax = _figure(plt)
-    _member_lines(ax, members, list(energy_errs), worst, log=True)
-    _colourbar(fig, ax, M, colour)
-    ax.set_xlabel("t")
-    ax.set_ylabel("|E - E(0) - W| / max(1, |E(0)|)")
-    ax.set_title(f"{name}: energy balance error of each member")
-    ax.legend(fontsize=8)
-    figs.append(_save(fig, out_dir, f"{name}_ensemble_energy", "simulations", name,
-                      "Energy balance error of every member (log scale, 0 drawn at 1e-17)"))
+    panels = [([r.X[:, index] for r in members], False, label, f"{label} of each of the {M} members",
+               _stem(label), f"{label} of every member (red: the member with the worst drift)"),
+              (list(energy_errs), True, "|E - E(0) - W| / max(1, |E(0)|)", "energy balance error of each member",
+               "energy", "Energy balance error of every member (log scale, 0 drawn at 1e-17)")]
     if any(r is not None for r in residuals):
+        panels.append((list(residuals), True, "largest constraint residual", "constraint residual of each member",
+                       "constraints", "Largest constraint residual of every member (log scale, 0 drawn at 1e-17)"))
+    figs = []
+    for values, log, ylabel, title, suffix, caption in panels:
         fig, ax = _figure(plt)
-        _member_lines(ax, members, list(residuals), worst, log=True)
+        _member_lines(ax, members, values, worst, log=log)
         _colourbar(fig, ax, M, colour)
         ax.set_xlabel("t")
-        ax.set_ylabel("largest constraint residual")
-        ax.set_title(f"{name}: constraint residual of each member")
+        ax.set_ylabel(ylabel)
+        ax.set_title(f"{name}: {title}")
         ax.legend(fontsize=8)
-        figs.append(_save(fig, out_dir, f"{name}_ensemble_constraints", "simulations", name,
-                          "Largest constraint residual of every member (log scale, 0 drawn at 1e-17)"))
+        figs.append(_save(fig, out_dir, f"{name}_ensemble_{suffix}", "simulations", name, caption))
     return figs
 
 
