@@ -75,8 +75,37 @@ def derivation_record(der) -> dict:
     return rec
 
 
+LONG_FRACTION = 300          # LaTeX characters: a fraction longer than a line is written term by term
+
+
 def _latex(e):
-    return sp.latex(e, symbol_names=_names(e))
+    names = _names(e)
+    out = sp.latex(e, symbol_names=names)
+    if len(out) <= LONG_FRACTION or isinstance(e, sp.MatrixBase):
+        return out
+    e = sp.sympify(e)
+    parts = [p for term in sp.Add.make_args(e) for p in _fraction_terms(term, names)]
+    if len(parts) <= len(sp.Add.make_args(e)):
+        return out                       # no long fraction to write out: sympy's form as it is
+    return parts[0] + "".join(f" - {p[1:].lstrip()}" if p.startswith("-") else f" + {p}" for p in parts[1:])
+
+
+def _fraction_terms(term, names, depth: int = 0) -> list:
+    """The LaTeX of ``term``, as one piece, or, for a fraction longer than a line whose numerator has
+    a sum, one piece per term of that sum over the denominator (one fraction cannot be broken into
+    lines, and shrunk to the width of the page it is unreadable)."""
+    text = sp.latex(term, symbol_names=names)
+    if len(text) <= LONG_FRACTION:
+        return [text]
+    num, den = sp.fraction(term)
+    sums = [num] if isinstance(num, sp.Add) else [f for f in num.args if isinstance(f, sp.Add)] \
+        if isinstance(num, sp.Mul) else []
+    if den == 1 or not sums or depth > 3:
+        return [text]
+    total = max(sums, key=lambda a: len(a.args))
+    factor = sp.Mul(*[f for f in sp.Mul.make_args(num) if f is not total])
+    # a piece still longer than a line (a sum inside a product inside the sum) is written out in turn
+    return [p for t in total.args for p in _fraction_terms(factor * t / den, names, depth + 1)]
 
 
 def _names(e):

@@ -406,3 +406,19 @@ def test_a_missing_system_does_not_hide_a_typo_in_the_simulations(tmp_path):
     problems = [str(q) for q in validate_file(str(p))]
     assert len(problems) == 2
     assert any("simulations[0].mehtod: unknown key 'mehtod' (did you mean 'method'?)" in q for q in problems)
+
+
+def test_a_fraction_longer_than_a_line_is_written_term_by_term_with_the_same_value():
+    from nhstudy.derive_record import LONG_FRACTION, _latex
+    from nhstudy.report.mathml import split_top_level
+    x, y, z = sp.symbols("x y z", real=True)
+    den = x**2 + y**2 + 3 * z
+    terms = [sp.sin(i * x) * y**i for i in range(1, 12)]
+    e = sp.together(sum(terms) / den)                # one fraction, y (sum) / den: no line break in it
+    assert len(sp.latex(e)) > LONG_FRACTION and isinstance(sp.fraction(e)[0], sp.Mul)
+    pieces = split_top_level(_latex(e))
+    assert len(pieces) == len(terms)
+    written = {sp.latex(t / den) for t in terms}
+    assert {p.lstrip("+ ").strip() for p in pieces} == written
+    short = (x + y) / den
+    assert _latex(short) == sp.latex(short)            # a fraction that fits stays as sympy writes it
