@@ -131,6 +131,9 @@ def test_figures_are_written_again_from_the_cache_byte_for_byte(tmp_path, cache)
     study = _study(tmp_path)
     _run(study, tmp_path / "a", "json,html")
     second = _run(study, tmp_path / "b", "json,html")
+    html = (tmp_path / "b" / "report.html").read_text(encoding="utf-8")
+    assert "Reused from the cache" in html and "simulation: 2 of 2" in html          # the report says so
+    assert "Reused from the cache" not in (tmp_path / "a" / "report.html").read_text(encoding="utf-8")
     assert second["provenance"]["reused"]["figures_simulation"] == {"reused": 2, "computed": 0}
     a = {p.name: p.read_bytes() for p in (tmp_path / "a" / "figures").iterdir()}
     b = {p.name: p.read_bytes() for p in (tmp_path / "b" / "figures").iterdir()}

@@ -824,10 +824,16 @@ def section_provenance(ctx: Context) -> dict | None:
     timings = [(k, v) for k, v in _dict(prov.get("timings")).items() if is_number(v)]
     if not (prov or files or versions):
         return None
+    reused = []
+    for kind, counts in sorted(_dict(prov.get("reused")).items()):
+        counts = _dict(counts)
+        n, total = counts.get("reused"), counts.get("computed")
+        if is_number(n) and is_number(total) and n > 0:
+            reused.append(f"{str(kind).replace('_', ' ')}: {int(n)} of {int(n + total)}")
     return {"command": prov.get("command"), "started": prov.get("started"), "files": files,
             "versions": versions, "timings": timings,
             "total": sum(v for _, v in timings) if timings else None,
-            "schema": r.get("schema")}
+            "schema": r.get("schema"), "reused": ", ".join(reused)}
 
 
 SECTION_ORDER = [
