@@ -241,7 +241,8 @@ def _simulate_all(ctx, progress, staging: Path):
                          f"nfev {res.nfev}")
     if len(series) >= 2 and ctx.draw:
         ctx.figures.extend(ctx.stages.figures("comparison", "energy", lambda: comparison_figure(staging, series),
-                                              staging, data=ctx.stages.keys_of("simulation")))
+                                              staging, data=ctx.stages.keys_of("simulation"),
+                                              depends=[("simulation", n) for n in ctx.stages.keys_of("simulation")]))
     return records, checks, timed, figure_seconds[0]
 
 

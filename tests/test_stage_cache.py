@@ -213,3 +213,21 @@ def test_cache_info_and_clear(tmp_path, cache):
     bad = runner.invoke(main, ["cache", "clear", "--kind", "nonsense"])
     assert bad.exit_code == 2 and "no entries of kind 'nonsense'" in bad.output
     assert runner.invoke(main, ["cache", "clear"]).exit_code == 0 and not entries(cache)
+
+
+def test_the_figures_of_a_result_not_stored_are_not_stored_either(tmp_path, cache):
+    drawn = []
+
+    def draw():
+        drawn.append(1)
+        (tmp_path / "figures").mkdir(exist_ok=True)
+        (tmp_path / "figures" / "s_energy.svg").write_text("<svg/>")
+        return [{"section": "simulations", "key": "s", "title": "t", "svg": "figures/s_energy.svg", "png": None}]
+
+    for keep in (lambda v: False, lambda v: False, None, None):
+        s = StageCache(_Study)
+        s.get("simulation", "s", lambda: {"x": 1}, keep=keep)
+        assert s.figures("simulation", "s", draw, tmp_path, data=s.key("simulation", "s"))[0]["svg"] \
+            == "figures/s_energy.svg"
+    # twice drawn while the simulation was not stored, once when it was, then from the cache
+    assert len(drawn) == 3

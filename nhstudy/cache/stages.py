@@ -102,10 +102,13 @@ class StageCache:
         (self.reused if how == "hit" else self.computed)[kind] += 1
         return value, how == "hit"
 
-    def figures(self, kind: str, name: str, draw, out_dir, **fields) -> list:
+    def figures(self, kind: str, name: str, draw, out_dir, *, depends=None, **fields) -> list:
         """The figure records ``draw()`` returns (files written under ``out_dir``), or, for the same
         inputs, the stored files written there again without drawing. ``fields`` are the inputs of
-        the drawing (e.g. the key of the stage result it draws)."""
+        the drawing (e.g. the key of the stage result it draws); ``depends`` the (kind, name) of the
+        stage results drawn (default: the stage ``kind`` of this ``name``), so that the figures of
+        a result that was not stored are not stored either."""
+        depends = [(kind, name)] if depends is None else depends
         out_dir = Path(out_dir)
 
         def compute():
@@ -119,7 +122,7 @@ class StageCache:
                         files[rel] = data.decode("utf-8") if role == "svg" else base64.b64encode(data).decode()
             return {"records": records, "files": files}
 
-        got, hit = self.get(f"figures_{kind}", name, compute, **fields)
+        got, hit = self.get(f"figures_{kind}", name, compute, depends=depends, **fields)
         if hit:
             try:
                 _write_figures(got, out_dir)
@@ -183,11 +186,11 @@ def through(stages, kind: str, name: str, compute, **fields):
     return stages.get(kind, name, compute, **fields)
 
 
-def through_figures(stages, kind: str, name: str, draw, out_dir, **fields) -> list:
+def through_figures(stages, kind: str, name: str, draw, out_dir, *, depends=None, **fields) -> list:
     """``stages.figures(...)``, or ``draw()`` without a stage cache."""
     if stages is None:
         return list(draw())
-    return stages.figures(kind, name, draw, out_dir, **fields)
+    return stages.figures(kind, name, draw, out_dir, depends=depends, **fields)
 
 
 _PLURALS = {"simulation": "simulations", "solution": "solutions", "formulations": "formulation comparisons",

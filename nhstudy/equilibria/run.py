@@ -83,7 +83,7 @@ def run(ctx) -> dict:
             stages = getattr(ctx, "stages", None)
             ctx.figures.extend(through_figures(stages, "equilibria", spec.name,
                                                lambda rec=rec, spec=spec: plot_family(rec, spec.name, ctx.out_dir),
-                                               ctx.out_dir, data=digest(rec)))
+                                               ctx.out_dir, data=digest(rec), depends=()))
         ctx.equilibria[spec.name] = rec
         out[spec.name] = rec
     return out
@@ -240,7 +240,6 @@ def _point_record(E, p, spec, eliminated):
                      "max_real": None, "stability": None, "stability_reason": "", "dimension": None})
         return base, None
     system = E.system
-    x = E.state(p.z)
     omega = E.omega(p.z)
     P = E.point(p.z, p.v)
     _, lam, diag = reduced_linearization(P, omega, system.n)
