@@ -86,9 +86,7 @@ def _equilibrium(rec, name, out_dir):
         ax.set_yticks([])
     ax.set_title(f"{name}: stability of {rec['equilibrium']} over the grid", fontsize=10)
     fig.tight_layout()
-    svg, png = _save(fig, out_dir, f"{name}_sweep_stability")
-    out = [{"section": "sweeps", "key": f"{name}_sweep_stability", "title": f"{name}: stability map",
-            "svg": svg, "png": png}]
+    out = [_figure(fig, out_dir, f"{name}_sweep_stability", f"{name}: stability map")]
     if y is not None and np.isfinite(field).any():
         fig, ax = plt.subplots(figsize=(7.5, 4.6))
         lim = float(np.nanmax(np.abs(field))) or 1.0
@@ -101,10 +99,14 @@ def _equilibrium(rec, name, out_dir):
         ax.set_ylabel(y, fontsize=9)
         ax.set_title(f"{name}: max Re(eigenvalue) of {rec['equilibrium']}", fontsize=10)
         fig.tight_layout()
-        svg, png = _save(fig, out_dir, f"{name}_sweep_max_real")
-        out.append({"section": "sweeps", "key": f"{name}_sweep_max_real", "title": f"{name}: largest real part",
-                    "svg": svg, "png": png})
+        out.append(_figure(fig, out_dir, f"{name}_sweep_max_real", f"{name}: largest real part"))
     return out
+
+
+def _figure(fig, out_dir, key, title) -> dict:
+    """Save ``fig`` as figures/KEY.svg|png and return its figure record."""
+    svg, png = _save(fig, out_dir, key)
+    return {"section": "sweeps", "key": key, "title": title, "svg": svg, "png": png}
 
 
 def _montecarlo(rec, name, out_dir):
@@ -135,7 +137,5 @@ def _montecarlo(rec, name, out_dir):
         ax.tick_params(labelsize=7)
     fig.suptitle(f"{name}: {rec['summary']['ok']} of {rec['summary']['points']} samples", fontsize=10)
     fig.tight_layout()
-    svg, png = _save(fig, out_dir, f"{name}_sweep_outcomes")
-    out.append({"section": "sweeps", "key": f"{name}_sweep_outcomes", "title": f"{name}: outcomes",
-                "svg": svg, "png": png})
+    out.append(_figure(fig, out_dir, f"{name}_sweep_outcomes", f"{name}: outcomes"))
     return out
