@@ -336,18 +336,28 @@ def _agreement_reference(ctx):
 
 def _agreement(ctx, x_ref):
     from .checks import formulation_agreement, random_admissible_states
+    from .derive import NotApplicable, is_numeric
+    from .numeric.bracket import numeric_bracket
     der = ctx.derivation
     out = {}
     for name, status in der.status.items():
         out[name] = {"status": status}
     problems = {}
-    for name in der.equations:
+    for name, status in der.status.items():
+        numeric = is_numeric(status)     # evaluated at the states themselves (the bracket past its symbolic size)
+        if name not in der.equations and not numeric:
+            continue
         if name not in ctx.problems:
             # the study's values explicitly: a formulation's own parameter_values could be stale
+            values = ctx.model.parameter_values
             try:
-                ctx.problems[name] = _compile(der.equations[name], ctx.model.parameter_values)
+                ctx.problems[name] = (numeric_bracket(ctx.model, values) if numeric else
+                                      _compile(der.equations[name], values))
+            except NotApplicable as exc:
+                out[name]["status"] = f"not_applicable: {exc}"
+                continue
             except Exception as exc:  # noqa: BLE001 - an optional formulation that cannot be compiled is recorded
-                out[name]["status"] = f"failed: it could not be compiled: {_where(exc)}"
+                out[name]["status"] = f"failed: it could not be {'evaluated' if numeric else 'compiled'}: {_where(exc)}"
                 continue
         problems[name] = ctx.problems[name]
     if len(problems) < 2:

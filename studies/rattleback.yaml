@@ -6,7 +6,9 @@ system: ../systems/rattleback.yaml
 # is dot(gamma) = omega_3, dot(alpha) = omega_3 cos(alpha) tan(beta), dot(beta) = -omega_3 sin(alpha).
 # The mirror run spins the other way. w_body_z (the angular velocity along the body's c axis, a
 # named quantity of the body form) is the spin whose sign change is the reversal.
-formulations: [lagrange_dalembert]
+# The nonholonomic bracket of seed 002 is the second formulation, evaluated numerically at the
+# comparison states (its symbolic inverses are too large for this body: nhstudy.numeric.bracket).
+formulations: [lagrange_dalembert, bracket]
 simulations:
   - name: spin_minus
     initial: {x: 0, y: 0, gamma: 0, alpha: 0.008726646259971648, beta: 0.008726646259971648,
@@ -27,6 +29,7 @@ simulations:
 checks:
   energy_drift: 1.0e-9
   constraint_drift: 1.0e-9
+  formulation_agreement: 1.0e-9
 equilibria:
   - name: steady_spin                  # spinning about the vertical through the contact point
     symmetries: [x_translation, y_translation, heading]

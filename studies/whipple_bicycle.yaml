@@ -8,7 +8,11 @@ system: ../systems/whipple_bicycle.yaml
 # The claims are Table 2 of Meijaard, Papadopoulos, Ruina & Schwab, Proc. R. Soc. A 463 (2007)
 # (transcribed in hazelnusse/OBD whipple/tests/whipple-eigs-unittest.cpp), and the weave and
 # capsize speeds of its Table 2(a); nothing of the paper's linearized matrices is used.
-formulations: [lagrange_dalembert]
+# The nonholonomic bracket of seed 002 is the second formulation: at 8 coordinates it is evaluated
+# numerically at the comparison states (nhstudy.numeric.bracket), not formed symbolically.
+formulations: [lagrange_dalembert, bracket]
+checks:
+  formulation_agreement: 1.0e-9
 equilibria:
   - name: upright
     symmetries: [x_translation, y_translation, heading, rear_spin, front_spin]

@@ -16,6 +16,7 @@ can be traced back to the Poisson brackets and the matrix A it is built from.
 from __future__ import annotations
 
 from .compare import compare, text
+from .env import DEFAULT_RTOL
 
 __all__ = ["KEY", "FIELDS", "TYPES", "parse", "check"]
 
@@ -39,11 +40,27 @@ def parse(ck):
     return {"f": fs, "type": kind, "equals": rhs, "tol": tol}
 
 
+LABEL = {"nonholonomic": "{f1, f2} (2.35)", "poisson": "[f1, f2]", "pairing": "<tau*phi(f2) | X_f1>"}
+
+
+def numeric(env) -> bool:
+    """Whether the bracket is evaluated numerically at states (nhstudy.numeric.bracket) rather than
+    formed symbolically: when the derivation says so, or when the study left the bracket out of
+    its formulations and the system is past the size up to which the symbolic one is formed."""
+    from ..derive import DEFAULT_MAX_DOF, is_numeric
+    status = env.derivation.status.get("bracket")
+    if status == "ok":
+        return False
+    return is_numeric(status) or len(env.derivation.primary.q) > DEFAULT_MAX_DOF["bracket"]
+
+
 def check(spec, env, assume):
+    f1, f2 = (env.expand(f, assume) for f in spec["f"])
+    if numeric(env):
+        return _check_numeric(spec, env, assume, f1, f2)
     from ..derive.bracket import bracket_structure
     from ..derive.common import tidy
     bs = bracket_structure(env.model)
-    f1, f2 = (env.expand(f, assume) for f in spec["f"])
     if spec["type"] == "nonholonomic":
         tool = bs.nonholonomic(f1, f2)
     elif spec["type"] == "poisson":
@@ -59,10 +76,45 @@ def check(spec, env, assume):
     tool_on_d = env.on_distribution(tool)
     rec = compare([env.expand(spec["equals"], assume)], [tool], env, on_distribution=True, rtol=spec["tol"])
     rec["tool"] = text(tool_on_d)
-    label = {"nonholonomic": "{f1, f2} (2.35)", "poisson": "[f1, f2]", "pairing": "<tau*phi(f2) | X_f1>"}[spec["type"]]
-    rec["detail"] = f"{label} of the tool, on D: {rec['tool']}; " + rec["detail"]
+    rec["detail"] = f"{LABEL[spec['type']]} of the tool, on D: {rec['tool']}; " + rec["detail"]
     if spec["type"] == "nonholonomic":
         # the two parts of (2.35), so a wrong bracket can be traced to its Poisson part or to A
         rec["tool_poisson"] = text(env.on_distribution(bs.poisson(f1, f2)))
         rec["detail"] += f"; the tool's Poisson part [f1, f2] = {rec['tool_poisson']}"
+    return rec
+
+
+def _check_numeric(spec, env, assume, f1, f2):
+    """The bracket at the run's random admissible states (on D, the study's parameter values),
+    against the claimed expression at the same states: no symbolic inverse of the metric."""
+    import numpy as np
+    import sympy as sp
+
+    from ..numeric.bracket import numeric_bracket
+    from .compare import decide, evaluate_at, relative
+    rtol = spec["tol"] if spec["tol"] is not None else DEFAULT_RTOL
+    nb = numeric_bracket(env.model)
+    value = getattr(nb, spec["type"])
+    states = env.states()
+    symbols = env.state_symbols()
+    claimed = sp.sympify(env.expand(spec["equals"], assume)).xreplace(env.values)
+    points = [dict(zip(symbols, (t, *x))) for t, x in states]
+    vc = evaluate_at([claimed], symbols, points)[:, 0] if points else np.zeros(0)
+    va = np.array([value(f1, f2, t, x) for t, x in states])
+    err = relative(vc, va)
+    good = np.isfinite(err) & (np.abs(vc.imag) < 1e-12)
+    used = int(good.sum())
+    measured = float(err[good].max()) if used else float("nan")
+    where = "random admissible states on the constraint distribution (the study's parameter values)"
+    verdict, method, detail = decide(None, False, measured, used, rtol, sampled_what=where, tried=False)
+    method = "numeric" if used else method
+    tool = (f"evaluated numerically at {len(states)} states ({len(nb.q)} coordinates: the bracket is formed from "
+            f"the metric, A and their derivatives at each state, not symbolically)")
+    rec = {"difference": None, "verdict": verdict, "method": method, "measured": measured, "tol": rtol,
+           "tool": tool, "detail": f"{LABEL[spec['type']]} of the tool, evaluated numerically at each state; {detail}"}
+    if used:
+        rec["tool_values"] = [float(v) for v in va[good][:3]]
+        rec["claimed_values"] = [float(v.real) for v in vc[good][:3]]
+    if assume:
+        rec["detail"] += "; the assumptions are applied to the functions and the claimed value"
     return rec

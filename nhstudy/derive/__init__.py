@@ -14,7 +14,7 @@ from .manipulator import ManipulatorNotApplicable, calculate_manipulator, skew_d
 __all__ = ["Equations", "Derivation", "derive", "FORMULATIONS", "classify_constraints",
            "calculate_lagrange_dalembert", "calculate_hamiltonian", "calculate_manipulator",
            "calculate_multipliers", "calculate_accelerations", "skew_defect", "frobenius",
-           "FrobeniusResult", "NotApplicable", "register_formulation"]
+           "FrobeniusResult", "NotApplicable", "register_formulation", "is_numeric"]
 
 
 FORMULATIONS = {
@@ -33,7 +33,7 @@ def register_formulation(name, function):
 class Derivation:
     model: object
     equations: dict                          # formulation -> Equations
-    status: dict                             # formulation -> "ok" | "not_applicable: ..."
+    status: dict                             # formulation -> "ok" | "numeric: ..." | "not_applicable: ..."
     constraints: dict = field(default_factory=dict)   # name -> {kind, expr, integrable, detail}
 
     @property
@@ -67,7 +67,9 @@ def classify_constraints(model) -> dict:
 
 
 # Formulations left out of the default set ("all that apply") where they add little and cost much;
-# a study (or caller) that names them still gets them, under the time budget.
+# a study (or caller) that names them still gets them, under the time budget. The bracket is the
+# exception: past these sizes, named or not, it is evaluated numerically at states
+# (nhstudy.numeric.bracket; status "numeric: ...") instead of formed symbolically.
 DEFAULT_MAX_DOF = {"bracket": 6}
 # The symbolic closed forms behind the Hamiltonian (M^-1) and the bracket (M^-1 and (A M^-1 A^T)^-1)
 # grow factorially with the number of coordinates M couples and with the size of its entries. In the
@@ -78,20 +80,43 @@ DEFAULT_MAX_OPS = {"hamiltonian": 1500, "bracket": 1200}   # operations in M and
 TIME_BUDGET = None                 # seconds per optional formulation; None: the stage limit (--time-limit)
 
 
-def _default_skips(model, names) -> dict:
+def _default_skips(model, names, named=False) -> dict:
+    """The formulations left out before any derivation: by default, the bracket without nonholonomic
+    constraints; named or not, the symbolic bracket past DEFAULT_MAX_DOF (evaluated numerically)."""
     skipped = {}
     if "bracket" in names:
         dof = len(model.free_coordinates)
         why = None
         if not model.nonholonomic:
+            if named:
+                return skipped
             why = ("the system has no nonholonomic constraints, so the bracket is the Poisson bracket and "
                    "adds nothing to the Hamiltonian formulation")
         elif dof > DEFAULT_MAX_DOF["bracket"]:
-            why = (f"{dof} coordinates after elimination, more than the {DEFAULT_MAX_DOF['bracket']} up to which "
-                   f"it is derived by default (its symbolic size grows fast)")
+            skipped["bracket"] = _numeric_bracket_status(
+                model, f"{dof} coordinates after elimination, more than the {DEFAULT_MAX_DOF['bracket']} up to "
+                       f"which its symbolic form is derived by default (its size grows fast)")
         if why:
             skipped["bracket"] = f"skipped: {why}; name it in the study's formulations to derive it anyway"
     return skipped
+
+
+NUMERIC = "numeric: "
+
+
+def _numeric_bracket_status(model, why: str) -> str:
+    """The status of a bracket evaluated numerically at the comparison states instead of derived
+    symbolically (nhstudy.numeric.bracket), or why the bracket does not apply at all."""
+    from ..numeric.bracket import bracket_applicability
+    if reason := bracket_applicability(reduce_model(model)):
+        return f"not_applicable: {reason}"
+    return (f"{NUMERIC}its vector field and brackets are evaluated at states from the metric, A and their "
+            f"derivatives, without the symbolic inverses; its symbolic form is not derived: {why}")
+
+
+def is_numeric(status) -> bool:
+    """Whether a formulation's status says it is evaluated numerically (no symbolic Equations)."""
+    return str(status).startswith(NUMERIC)
 
 
 def _too_large(name, eq) -> str | None:
@@ -132,7 +157,7 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     if "lagrange_dalembert" not in names:
         names.insert(0, "lagrange_dalembert")
     names.remove("lagrange_dalembert")
-    skipped = {} if formulations else _default_skips(model, names)
+    skipped = _default_skips(model, names, named=bool(formulations))
     names = [n for n in names if n not in skipped]
     with input_stage(model.path, f"deriving the Lagrange-d'Alembert equations of {model.name}"):
         eqs = {"lagrange_dalembert": calculate_lagrange_dalembert(model)}
@@ -140,9 +165,11 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     status = {"lagrange_dalembert": "ok", **skipped}
     budget = min(time_budget or stage_seconds(), stage_seconds())
     for name in names:
-        why = None if formulations else _too_large(name, eqs["lagrange_dalembert"])
+        # the size gate applies to a named bracket too: past it, the bracket is evaluated numerically
+        why = None if formulations and name != "bracket" else _too_large(name, eqs["lagrange_dalembert"])
         if why:
-            status[name] = why
+            status[name] = (_numeric_bracket_status(model, why.removeprefix("skipped: ").split("; ")[0])
+                            if name == "bracket" else why)
             continue
         try:
             with time_limit(budget, f"the {name} formulation"):
@@ -151,7 +178,8 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
         except (NotApplicable, ManipulatorNotApplicable) as exc:
             status[name] = f"not_applicable: {exc}"
         except BudgetExceeded as exc:
-            status[name] = f"skipped: too large: {exc}; the Lagrange-d'Alembert form covers this system"
+            status[name] = (_numeric_bracket_status(model, f"too large: {exc}") if name == "bracket" else
+                            f"skipped: too large: {exc}; the Lagrange-d'Alembert form covers this system")
         except RecursionError:
             status[name] = ("skipped: too large: an expression is nested too deeply for the symbolic engine; the "
                             "Lagrange-d'Alembert form covers this system")

@@ -67,6 +67,7 @@ from ..expr import TIME, parse, to_text
 from .common import elimination_subs, parameter_subs, reduce_model, tidy
 from .equations import Equations
 from .zero import numerically_zero
+from ..numeric.bracket import bracket_applicability
 
 __all__ = ["BracketStructure", "bracket_structure", "poisson_bracket", "nonholonomic_bracket",
            "jacobi_defect", "random_admissible_states", "calculate_bracket"]
@@ -230,13 +231,8 @@ def _build(model) -> BracketStructure:
     q, u = red.q, red.u
     n = len(q)
     L = red.L
-    if L.has(TIME):
-        raise NotApplicable("the Lagrangian depends on time explicitly; the bracket formulation needs a "
-                            "time-independent symplectic form")
-    if any(bi != 0 for bi in red.b):
-        bad = [red.names[i] for i in range(len(red.b)) if red.b[i] != 0]
-        raise NotApplicable(f"affine (time- or position-dependent offset) constraint(s) {', '.join(bad)}: "
-                            f"the bracket of seed 002 §2.5 is for linear constraints A(q) u = 0")
+    if why := bracket_applicability(red):
+        raise NotApplicable(why)
     K = sp.Matrix([[_small(sp.diff(L, ui, uj)) for uj in u] for ui in u])
     if any(K[i, j].has(*u) for i in range(n) for j in range(n)):
         raise NotApplicable("the kinetic energy is not quadratic in the velocities")

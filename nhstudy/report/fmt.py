@@ -11,7 +11,7 @@ MINUS = "\u2212"
 
 # the badge colour of each verdict / status word
 BADGE_CLASS = {
-    "passed": "good", "confirmed": "good", "ok": "good", "spectrally_stable": "good",
+    "passed": "good", "confirmed": "good", "ok": "good", "numeric": "good", "spectrally_stable": "good",
     "improved": "good", "holonomic": "info", "nonholonomic": "info",
     "failed": "bad", "refuted": "bad", "unstable": "bad", "regressed": "bad", "error": "bad",
     "no_solution": "bad",
