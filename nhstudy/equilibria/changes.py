@@ -10,8 +10,8 @@ to it) and its reduced spectrum matched to that end's, so the crossing eigenvalu
 continuity even where another one (a zero of the family direction, say) is near.
 
 Where the crossing eigenvalue's real part does not change sign (a reversible or conservative
-system, where a real pair +-a collides at 0 and becomes +-i b: its real part falls to 0 and stays
-there), the change is located by bisection on the stability verdict itself (unstable: max Re above
+system, where a real pair +-a collides at 0 and becomes +-i b: its real part falls to 0, to
+roundoff, and stays there), the change is located by bisection on the stability verdict itself (unstable: max Re above
 10 tol scale, the equilibria stage's rule). Near such a collision Re grows like the square root of
 the distance to it, so the verdict's tolerance band is narrower than the bracket left at the end.
 
@@ -29,6 +29,7 @@ from .solve import solve_point
 __all__ = ["locate_changes", "XTOL", "MAX_ITERATIONS"]
 
 XTOL = 1e-11            # bracket width, relative to 1 + |v|
+ROUNDOFF = 1e-9         # a real part below this (relative to the Jacobian's scale) is 0 as computed
 MAX_ITERATIONS = 80
 STABLE, UNSTABLE = "spectrally_stable", "unstable"
 
@@ -56,6 +57,22 @@ def _follow(lam_ref, lam, zeros):
     return out
 
 
+def _align(la, lb, tiny):
+    """(la, lb, zeros): the two ends' spectra with their family directions (|lambda| <= tiny at that
+    end) first and the other eigenvalues of lb matched to la's by least total distance. The records'
+    own order follows each eigenvalue along the grid, which can pair a zero with an eigenvalue that
+    is near 0 at one end (the bicycle's capsize mode at 6 m/s, -0.004) and so hide its crossing."""
+    za, zb = np.abs(la) <= tiny, np.abs(lb) <= tiny
+    if len(la) != len(lb) or za.sum() != zb.sum():
+        zeros = [i for i in range(len(la)) if za[i] and i < len(lb) and zb[i]]
+        return la, lb, zeros
+    nz = int(za.sum())
+    ra_, rb_ = la[~za], lb[~zb]
+    _, cols = linear_sum_assignment(np.abs(ra_[:, None] - rb_[None, :])) if len(ra_) else (None, [])
+    return (np.concatenate((la[za], ra_)), np.concatenate((lb[zb], rb_[np.asarray(cols, dtype=int)])),
+            list(range(nz)))
+
+
 def locate_changes(E, spec, pts, records, state_of) -> list:
     """The stability changes along branch 0 of a family (a list of records, in family order).
     ``state_of(z)`` gives the record's state mapping of a solution vector z."""
@@ -75,10 +92,10 @@ def locate_changes(E, spec, pts, records, state_of) -> list:
 def _locate(E, spec, pa, pb, ra, rb, state_of):
     la = np.array([complex(*e) for e in ra["eigenvalues"]])
     lb = np.array([complex(*e) for e in rb["eigenvalues"]])
-    unstable_side = la if ra["stability"] == UNSTABLE else lb
-    k = int(np.argmax(unstable_side.real))
     tiny = 1e-9 * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
-    zeros = [i for i in range(len(la)) if i != k and abs(la[i]) <= tiny and abs(lb[i]) <= tiny]
+    la, lb, zeros = _align(la, lb, tiny)
+    unstable_side = la if ra["stability"] == UNSTABLE else lb
+    k = int(np.argmax(np.where(np.isin(np.arange(len(la)), zeros), -np.inf, unstable_side.real)))
     # each end: [v, z, spectrum, g (the crossing real part), g as used by the Illinois step]
     ends = [[pa.v, pa.z, la, float(la[k].real)], [pb.v, pb.z, lb, float(lb[k].real)]]
     for e in ends:
@@ -86,8 +103,11 @@ def _locate(E, spec, pa, pb, ra, rb, state_of):
     rec = {"between": [pa.v, pb.v], "from": ra["stability"], "to": rb["stability"], "branch": 0,
            "method": "regula falsi (Illinois) on the real part of the crossing eigenvalue"}
     stable_g = ends[0][3] if ra["stability"] == STABLE else ends[1][3]
-    band = 10 * spec.tolerance * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
-    if not (ends[0][3] * ends[1][3] < 0 and stable_g < -band):
+    # a real part that sits at 0 on the stable side is 0 to roundoff, not to the stage's stability
+    # tolerance: a genuine crossing whose stable end is merely close to the axis (the bicycle's
+    # capsize mode at 6 m/s, -0.004) is followed to its root, not to where the verdict flips
+    roundoff = ROUNDOFF * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
+    if not (ends[0][3] * ends[1][3] < 0 and stable_g < -roundoff):
         # the real part does not clearly change sign (it falls to 0 and stays: a reversible system)
         return _bisect_verdict(E, spec, pa, pb, ra, rb, rec, state_of)
     side = None
