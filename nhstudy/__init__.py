@@ -1,11 +1,43 @@
-"""nhstudy: a study runner for constrained mechanical systems."""
+"""nhstudy: a study runner for constrained mechanical systems.
+
+The public names are imported on first use, so that the command line starts without the symbolic
+and numeric libraries (an unchanged study replayed from the cache never loads them)."""
+import importlib as _importlib
+import sys as _sys
+import types as _types
+
 __version__ = "0.1.0"
 
-from .derive import Equations, derive  # noqa: E402
-from .errors import InputError, NHStudyError, Problem  # noqa: E402
-from .model import Model, load_system  # noqa: E402
-from .numeric import NumericProblem, SingularSystemError, compile  # noqa: E402,A004
-from .grading import grade, load_assignment  # noqa: E402
+_PUBLIC = {"load_system": "model", "Model": "model", "derive": "derive", "Equations": "derive",
+           "InputError": "errors", "NHStudyError": "errors", "Problem": "errors", "compile": "numeric",
+           "NumericProblem": "numeric", "SingularSystemError": "numeric", "grade": "grading",
+           "load_assignment": "grading"}
 
-__all__ = ["__version__", "load_system", "derive", "Model", "Equations", "InputError", "NHStudyError",
-           "Problem", "compile", "NumericProblem", "SingularSystemError", "grade", "load_assignment"]
+__all__ = ["__version__", *_PUBLIC]
+
+
+def __getattr__(name):
+    if name in _PUBLIC:
+        value = getattr(_importlib.import_module(f".{_PUBLIC[name]}", __name__), name)
+        if name != "derive":            # nhstudy.derive is also the subpackage: see _Package
+            globals()[name] = value
+        return value
+    raise AttributeError(f"module 'nhstudy' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_PUBLIC))
+
+
+class _Package(_types.ModuleType):
+    """``nhstudy.derive`` is the function ``derive`` (as ``from nhstudy import derive`` has always
+    given), even once the import system has set the attribute to the subpackage of that name."""
+
+    def __getattribute__(self, name):
+        value = super().__getattribute__(name)
+        if name == "derive" and isinstance(value, _types.ModuleType):
+            return value.derive
+        return value
+
+
+_sys.modules[__name__].__class__ = _Package

@@ -15,7 +15,7 @@ from .derive.budget import input_stage, size_problem
 from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
 from .model_checks import (check_eliminations, check_generated_names, check_kinetic, check_mass_rows,
                            generated_name)
-from .resources import find_bundled, is_file
+from .resources import resolve_file
 from .yaml_reader import number_hint
 
 __all__ = ["Parameter", "Holonomic", "Nonholonomic", "Symmetry", "Model", "load_system", "resolve_system", "resolve_file",
@@ -171,23 +171,6 @@ class Model:
             raise InputError(bad)
         params = tuple(replace(p, value=float(values[p.name])) if p.name in values else p for p in self.parameters)
         return replace(self, parameters=params)
-
-
-def resolve_file(kind: str, ref, relative_to: Path | None = None) -> Path:
-    """A path to a ``kind`` file (systems or studies), or the name of a bundled one."""
-    path = Path(ref)
-    candidates = [path]
-    if relative_to is not None and not path.is_absolute():
-        candidates.insert(0, Path(relative_to) / path)
-    for c in candidates:
-        if is_file(c):
-            return c
-    bundled = find_bundled(kind, str(ref))
-    if bundled is not None:
-        return bundled
-    noun = kind[:-3] + "y" if kind.endswith("ies") else kind[:-1]
-    raise InputError([Problem(str(ref), "", f"no such {noun} file, and no bundled {noun} of that name "
-                                            "(see `nhstudy list`)")])
 
 
 def resolve_system(ref, relative_to: Path | None = None) -> Path:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["resource_dir", "find_bundled", "list_bundled", "is_file"]
+__all__ = ["resource_dir", "find_bundled", "list_bundled", "is_file", "resolve_file"]
 
 _HERE = Path(__file__).resolve().parent
 
@@ -50,3 +50,21 @@ def find_bundled(kind: str, name: str) -> Path | None:
     except FileNotFoundError:
         return None
     return p if is_file(p) else None
+
+
+def resolve_file(kind: str, ref, relative_to: Path | None = None) -> Path:
+    """A path to a ``kind`` file (systems or studies), or the name of a bundled one."""
+    path = Path(ref)
+    candidates = [path]
+    if relative_to is not None and not path.is_absolute():
+        candidates.insert(0, Path(relative_to) / path)
+    for c in candidates:
+        if is_file(c):
+            return c
+    bundled = find_bundled(kind, str(ref))
+    if bundled is not None:
+        return bundled
+    noun = kind[:-3] + "y" if kind.endswith("ies") else kind[:-1]
+    from .errors import InputError, Problem
+    raise InputError([Problem(str(ref), "", f"no such {noun} file, and no bundled {noun} of that name "
+                                            "(see `nhstudy list`)")])

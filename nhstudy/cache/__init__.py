@@ -28,11 +28,7 @@ import hashlib
 import os
 from pathlib import Path
 
-import sympy as sp
-
 from .. import __version__
-from .codec import CodecError, Unstorable, decode, encode
-from .derivation import derivation_from_payload, derivation_payload
 from .store import FORMAT, read_entry, stats, write_entry
 
 __all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "lookup", "derive_key", "stats",
@@ -73,6 +69,7 @@ def code_fingerprint(code=_CODE) -> str:
 
 
 def _inputs(kind: str, **fields) -> dict:
+    import sympy as sp       # here, not at import: the command line starts without it (nhstudy.cache.replay)
     return {"kind": kind, "format": FORMAT, "nhstudy": __version__, "code": code_fingerprint(),
             "sympy": sp.__version__, **fields}
 
@@ -88,13 +85,15 @@ def derive_key(model, formulations=None) -> str:
 
 
 def _timed_out(der) -> bool:
-    return any(str(s).startswith("skipped: too large: ") and "took longer than" in str(s) for s in der.status.values())
+    return any("took longer than" in str(s) for s in der.status.values())
 
 
 def cached_derive(model, formulations=None):
     """``nhstudy.derive(model, formulations)``, from the cache when an entry for exactly this file
     content, these parameter values, formulations and nhstudy exists (and fits the model)."""
     from ..derive import derive
+    from .codec import CodecError, Unstorable
+    from .derivation import derivation_from_payload, derivation_payload
     if not enabled():
         return derive(model, formulations)
     inputs = _derive_inputs(model, formulations)
@@ -141,6 +140,7 @@ def cached_result(kind: str, compute, *, code=(), **fields):
 def lookup(kind: str, compute, *, code=(), keep=None, **fields):
     """(``cached_result(...)``, how: "hit" from the cache, "stored" computed and written, "unstored"
     computed and not written: not storable, or ``keep(result)`` false, or the cache off)."""
+    from .codec import CodecError, Unstorable, decode, encode
     if not enabled():
         return compute(), "unstored"
     inputs = _inputs(kind, extra_code=code_fingerprint(code) if code else None, **fields)

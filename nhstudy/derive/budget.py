@@ -36,46 +36,15 @@ import sympy as sp
 
 from ..errors import InputError, Problem
 from ..expr import MAX_COEFFICIENT_DIGITS, coefficient_digits
+from ..limits import STAGE_SECONDS, BudgetExceeded, StageTimeout, set_stage_seconds, stage_seconds  # noqa: F401
 
 __all__ = ["BudgetExceeded", "StageTimeout", "time_limit", "ops", "DEFAULT_SECONDS", "STAGE_SECONDS",
            "stage_seconds", "set_stage_seconds", "working_on", "current_work", "expanded_terms",
            "MAX_EXPANDED_TERMS", "size_problem", "substituted_sizes", "MAX_SUBSTITUTED_NODES", "reaches_itself", "REFIRE_SECONDS", "input_stage", "ADVICE"]
 
 DEFAULT_SECONDS = 30.0
-STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
 REFIRE_SECONDS = 0.25
 MAX_EXPANDED_TERMS = 20_000      # a written expression may not multiply out to more terms than this
-
-_stage = [STAGE_SECONDS]
-
-
-def stage_seconds() -> float:
-    """The time limit of one stage (``--time-limit``), in seconds."""
-    return _stage[0]
-
-
-def set_stage_seconds(seconds: float) -> None:
-    if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"a time limit is a positive number of seconds; found {seconds!r}")
-    _stage[0] = float(seconds)
-
-
-class BudgetExceeded(Exception):
-    """A symbolic computation went past its time or size budget; the message says which."""
-
-    def __init__(self, message: str, what: str = "", seconds: float | None = None, work: str | None = None):
-        super().__init__(message)
-        self.what, self.seconds, self.work = what, seconds, work
-
-
-class StageTimeout(BaseException):
-    """A stage went past its time limit (``--time-limit``); the message names the stage and what it
-    was working on."""
-
-    def __init__(self, message: str, what: str = "", seconds: float | None = None, work: str | None = None):
-        super().__init__(message)
-        self.what, self.seconds, self.work = what, seconds, work
-
 
 # -- what is being computed ------------------------------------------------------------------------
 _work: list = []

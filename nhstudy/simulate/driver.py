@@ -74,7 +74,7 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
     ``wall_seconds`` (default the stage limit, --time-limit) stop the run there, recorded as failed
     with the trajectory so far.
     """
-    from ..derive.budget import stage_seconds
+    from ..limits import stage_seconds
     from ..study import MAX_STEPS
     started = time.perf_counter()
     max_steps = MAX_STEPS if max_steps is None else max_steps
