@@ -11,7 +11,7 @@ import click
 from . import __version__
 from .boundary import (EXIT_FAILED, EXIT_INPUT, EXIT_OK, handle_sigterm, interrupted_status, report_internal,
                        restore_sigterm)
-from .derive.budget import StageTimeout, set_stage_seconds, stage_seconds
+from .limits import StageTimeout, set_stage_seconds, stage_seconds
 from .errors import InputError
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT"]
@@ -165,7 +165,6 @@ def validate(files):
 @time_limit_option
 def run(study, out_dir, fmt, baseline, quiet, workers, scheduler):
     """Run STUDY (a path or a bundled study's name) and write its report."""
-    from .run import run_study
     formats = None
     if fmt:
         formats = [f.strip().lower() for f in fmt.split(",") if f.strip()]
@@ -173,9 +172,15 @@ def run(study, out_dir, fmt, baseline, quiet, workers, scheduler):
         if bad:
             click.echo(f"error: --format: unknown format(s) {', '.join(bad)}; expected html, pdf, json", err=True)
             sys.exit(EXIT_INPUT)
+    command = "nhstudy " + " ".join(sys.argv[1:])
     try:
-        outcome = run_study(study, out_dir=out_dir, formats=formats, baseline=baseline, quiet=quiet,
-                            command="nhstudy " + " ".join(sys.argv[1:]), workers=workers, scheduler=scheduler)
+        # an unchanged run first, before the symbolic and numeric libraries are even imported
+        from .cache.replay import replay_run, run_inputs
+        outcome = replay_run(run_inputs(study, formats, baseline), out_dir, quiet, command=command)
+        if outcome is None:
+            from .run import run_study
+            outcome = run_study(study, out_dir=out_dir, formats=formats, baseline=baseline, quiet=quiet,
+                                command=command, workers=workers, scheduler=scheduler, replay=False)
     except InputError as exc:
         _fail_input(exc)
     except KeyboardInterrupt as exc:

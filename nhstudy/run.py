@@ -15,9 +15,7 @@ import json
 import os
 import platform
 import shutil
-import sys
 import time
-from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -30,86 +28,11 @@ from .derive.budget import StageTimeout, stage_seconds, time_limit
 from .errors import InputError, Problem
 from .expr import to_text
 from .outdir import check_out_dir, release, staging_dir, swap_in
+from .progress import Progress as _Progress, RunOutcome, default_out_dir
 
 __all__ = ["run_study", "RunOutcome", "default_out_dir", "swap_in"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
-
-
-@dataclass
-class RunOutcome:
-    exit_code: int
-    out_dir: Path
-    results: dict = field(default_factory=dict)
-    files: list = field(default_factory=list)      # what was written into out_dir, report first
-
-
-class _Progress:
-    """Progress on stderr: a line per stage, a bar for long integrations; silent with quiet."""
-
-    def __init__(self, quiet: bool, stream=None):
-        self.quiet = quiet
-        self.stream = stream or sys.stderr
-        self._bar = None
-        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-
-    def log(self, message: str):
-        if not self.quiet:
-            self._end_bar()
-            print(f"nhstudy: {message}", file=self.stream, flush=True)
-
-    def warn(self, message: str):
-        """Shown even with quiet: something asked for was not delivered."""
-        self._end_bar()
-        print(f"nhstudy: {message}", file=self.stream, flush=True)
-
-    def summary(self, lines):
-        for line in lines:
-            self.log_raw(line)
-
-    def log_raw(self, line: str):
-        self._end_bar()
-        print(line, file=self.stream, flush=True)
-
-    def transient(self, message: str):
-        """A line that the next one replaces on a terminal (one per claim); not shown in a log file,
-        where the stage's own line and the final summary say the same in fewer lines."""
-        if self.quiet or not self.tty:
-            return
-        width = shutil.get_terminal_size((100, 20)).columns - 1
-        print(f"\r  {message}"[:width].ljust(width), end="", file=self.stream, flush=True)
-        self._bar = True
-
-    def bar(self, label: str):
-        if self.quiet:
-            return None
-        started = time.perf_counter()
-        state = {"last": -1}
-
-        def update(fraction):
-            if time.perf_counter() - started < 0.5 and (fraction < 1.0 or state["last"] < 0):
-                return                       # short integrations get no bar, not even a 100 % line
-            pct = int(100 * min(1.0, fraction))
-            if pct == state["last"] or (not self.tty and pct % 25 and pct < 100):
-                return
-            state["last"] = pct
-            filled = pct // 4
-            end = "\r" if self.tty else "\n"
-            print(f"  {label:24s} [{'#' * filled}{'.' * (25 - filled)}] {pct:3d}%", end=end, file=self.stream,
-                  flush=True)
-            self._bar = self.tty and pct < 100
-            if pct >= 100 and self.tty:
-                print("", file=self.stream, flush=True)
-        return update
-
-    def _end_bar(self):
-        if self._bar:
-            print("", file=self.stream, flush=True)
-            self._bar = None
-
-
-def default_out_dir(study) -> Path:
-    return Path("reports") / study.name
 
 
 def _versions() -> dict:
@@ -399,9 +322,17 @@ def _prepare(study, progress):
 
 
 def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False, stream=None,
-              command=None, workers=None, scheduler=None) -> RunOutcome:
-    """Run a study (a path or a bundled study's name). Raises InputError for invalid input."""
+              command=None, workers=None, scheduler=None, replay=True) -> RunOutcome:
+    """Run a study (a path or a bundled study's name). Raises InputError for invalid input.
+
+    An unchanged run (the same files, formats and nhstudy) is replayed from the cache
+    (nhstudy.cache.replay) unless ``replay`` is false; a run whose every stage was stored is
+    stored for that."""
+    from .cache.replay import replay_run, run_inputs, store_run
     from .study import load_study
+    replay_key = run_inputs(study_ref, formats, baseline)
+    if replay and (done := replay_run(replay_key, out_dir, quiet, stream, command)) is not None:
+        return done
     if formats and "pdf" in formats:           # asked for explicitly: no run whose PDF cannot be made
         from .report.pdf import pdf_available
         if reason := pdf_available():
@@ -428,6 +359,8 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
     try:
         ctx.sweep_options = {"workers": workers, "scheduler": scheduler, "out_dir": out_dir}
         outcome = _run(ctx, study, staging, progress, timings, formats, base, started, command, baseline)
+        if _replayable(ctx, outcome, replay_key):
+            store_run(replay_key, staging, outcome.exit_code)
         swap_in(staging, out_dir)
         if study.sweeps:
             from .sweeps import clear_checkpoints
@@ -619,6 +552,17 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
     (staging / "results.json").write_text(text + "\n", encoding="utf-8")
     files = [Path(written[f]).name for f in ("html", "pdf") if f in written] + ["results.json"]
     return RunOutcome(exit_code, staging, results, files)
+
+
+def _replayable(ctx, outcome, replay_key) -> bool:
+    """Whether the run may be replayed for the same inputs: every stage result stored (none
+    depends on the machine), the derivation complete, no section failed, and the study read is
+    the one the key hashed."""
+    from .cache import _timed_out
+    return (replay_key is not None and not ctx.stages.unstored and not _timed_out(ctx.derivation)
+            and "errors" not in outcome.results and not ctx.study.sweeps
+            and replay_key["files"].get("study") == ctx.study.sha256
+            and replay_key["files"].get("system") == ctx.model.sha256)
 
 
 def _evict_cache():

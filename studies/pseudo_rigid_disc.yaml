@@ -1,5 +1,8 @@
 title: Pseudo-rigid disc rolling on a line — a simulation with drift figures
 system: ../systems/pseudo_rigid_disc.yaml
+# The bracket is named so that its symbolic equations (the field z' = {E, z} of (2.35)) are in the
+# report; the claims below use the symbolic bracket in any case (their records carry its value).
+formulations: [lagrange_dalembert, hamiltonian, bracket]
 # The disc starts undeformed (B = identity) and upright; dot(x) is solved from the no-slip
 # constraint. The contact constraint is eliminated (y = R*sqrt(g**2 + h**2)), so only the no-slip
 # residual can drift.

@@ -20,3 +20,13 @@ def strict_templates():
     mp.setenv("NHSTUDY_REPORT_STRICT", "1")
     yield
     mp.undo()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def private_cache(tmp_path_factory):
+    """The suite's own cache folder: a test never replays or reuses what a developer's earlier runs
+    left in ~/.cache/nhstudy (as on CI, where every run starts with an empty cache)."""
+    mp = pytest.MonkeyPatch()
+    mp.setenv("NHSTUDY_CACHE", str(tmp_path_factory.mktemp("nhstudy-cache")))
+    yield
+    mp.undo()

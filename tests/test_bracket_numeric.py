@@ -7,7 +7,6 @@ reproduce on the constraint distribution. On the ten-coordinate tractor with sev
 canonical relations of the Legendre transform ([q^i, p_j] = -delta_ij, [p_i, p_j] = 0), written
 out by hand in studies/n_trailer.yaml, must hold.
 """
-import dataclasses
 import json
 import pathlib
 
@@ -83,6 +82,16 @@ def test_the_bracket_past_its_symbolic_size_is_numeric_named_or_not():
         assert "bracket" not in d.equations
 
 
+def test_the_default_bracket_is_numeric_and_a_named_one_symbolic():
+    model = load_system(SYSTEMS / "knife_edge.yaml")
+    default = derive(model)
+    assert default.status["bracket"].startswith("numeric: ")
+    assert "the default set evaluates it at states" in default.status["bracket"]
+    assert "bracket" not in default.equations
+    named = derive(model, ["lagrange_dalembert", "bracket"])
+    assert named.status["bracket"] == "ok" and "bracket" in named.equations
+
+
 def test_numeric_status_of_an_affine_constraint_is_not_applicable(tmp_path):
     from nhstudy.derive import _numeric_bracket_status
     p = tmp_path / "belt.yaml"
@@ -93,7 +102,7 @@ def test_numeric_status_of_an_affine_constraint_is_not_applicable(tmp_path):
     assert status.startswith("not_applicable: affine") and "pushed" in status
 
 
-def test_the_disc_bracket_claims_get_the_same_verdicts_numerically():
+def test_the_disc_bracket_claims_get_the_same_verdicts_numerically(monkeypatch):
     """The thesis's 28 bracket claims, once with the symbolic bracket and once evaluated at states."""
     study = yaml.safe_load((STUDIES / "pseudo_rigid_disc.yaml").read_text())
     claims = [c for c in study["claims"] if "bracket" in c]
@@ -104,8 +113,9 @@ def test_the_disc_bracket_claims_get_the_same_verdicts_numerically():
     model = load_system(SYSTEMS / "pseudo_rigid_disc.yaml")
     der = derive(model, ["lagrange_dalembert"])
     symbolic = check_model(model, claims, definitions=study["definitions"], derivation=der)
-    forced = dataclasses.replace(der, status={**der.status, "bracket": "numeric: forced by the test"})
-    numeric = check_model(model, claims, definitions=study["definitions"], derivation=forced)
+    import nhstudy.claims.bracket as bracket_claims
+    monkeypatch.setattr(bracket_claims, "numeric", lambda env: True)
+    numeric = check_model(model, claims, definitions=study["definitions"], derivation=der)
     assert len(claims) == 28
     assert all(r["method"] == "numeric" for r in numeric if r["verdict"] != "undetermined")
     assert [(r["name"], r["verdict"], r.get("typo")) for r in numeric] == \

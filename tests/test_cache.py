@@ -11,6 +11,7 @@ from nhstudy import cache, compile, derive, load_system
 from nhstudy.cache import cached_compile, cached_derive
 from nhstudy.cache.codec import CodecError, Unstorable, decode, encode
 from nhstudy.cache.derivation import derivation_payload
+from nhstudy.derive import FORMULATIONS
 from nhstudy.expr import sym
 
 from conftest import SYSTEMS
@@ -163,8 +164,9 @@ def test_an_entry_is_json_with_its_inputs_and_digests(store, knife):
 
 def test_every_formulation_round_trips_exactly(store, knife):
     model = load_system(knife)
-    first = cached_derive(model)
-    again = cached_derive(load_system(knife))
+    every = list(FORMULATIONS)
+    first = cached_derive(model, every)
+    again = cached_derive(load_system(knife), every)
     assert cache.stats["derive_hit"] == 1 and set(again.equations) == set(first.equations)
     for name, eq in first.equations.items():
         other = again.equations[name]

@@ -145,7 +145,9 @@ def test_default_formulations_skip_what_adds_little_and_say_why(derivations):
     status = derivations["cart_pendulum"].status
     assert status["bracket"].startswith("skipped: the system has no nonholonomic constraints")
     assert derive(load_system(SYSTEMS / "cart_pendulum.yaml"), ["bracket"]).status["bracket"] == "ok"
-    assert derivations["rolling_disk"].status["bracket"] == "ok"
+    assert derivations["rolling_disk"].status["bracket"].startswith("numeric: ")
+    assert "the default set evaluates it at states" in derivations["rolling_disk"].status["bracket"]
+    assert derive(load_system(SYSTEMS / "rolling_disk.yaml"), ["bracket"]).status["bracket"] == "ok"
 
 
 def test_coupled_block_size_decides_the_symbolic_inverse():

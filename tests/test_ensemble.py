@@ -427,6 +427,7 @@ def test_an_unchanged_ensemble_is_reused_from_the_stage_cache(tmp_path, monkeypa
     from nhstudy.cli import main
     monkeypatch.setenv("NHSTUDY_CACHE", str(tmp_path / "cache"))
     monkeypatch.delenv("NHSTUDY_NO_CACHE", raising=False)
+    monkeypatch.setenv("NHSTUDY_REPLAY", "0")      # the stage cache itself (tests/test_replay.py: the whole run)
     (tmp_path / "fall.yaml").write_text(FALL)
     p = tmp_path / "s.yaml"
     p.write_text(FALL_STUDY)

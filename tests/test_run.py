@@ -63,7 +63,9 @@ def run(*args):
 @pytest.fixture(scope="module")
 def knife_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("reports") / "knife_edge"
-    result = run("knife_edge", "--out", out, "--format", "json,html", "--quiet")
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("NHSTUDY_REPLAY", "0")     # a computed run (its report timings in results.json), never a replay
+        result = run("knife_edge", "--out", out, "--format", "json,html", "--quiet")
     return result, out
 
 
@@ -222,6 +224,7 @@ def test_claims_plug_into_the_pipeline_and_a_crashing_stage_keeps_the_work(tmp_p
         raise ZeroDivisionError("boom")
 
     monkeypatch.setattr(nhstudy.claims, "run", crash)
+    monkeypatch.setenv("NHSTUDY_NO_CACHE", "1")        # computed again, not replayed from the cache
     result = run(study, "--out", out, "--quiet")
     assert result.exit_code == 1
     r = json.loads((out / "results.json").read_text())

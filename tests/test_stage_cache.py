@@ -26,6 +26,7 @@ def cache(tmp_path, monkeypatch):
     where = tmp_path / "cache"
     monkeypatch.setenv("NHSTUDY_CACHE", str(where))
     monkeypatch.delenv("NHSTUDY_NO_CACHE", raising=False)
+    monkeypatch.setenv("NHSTUDY_REPLAY", "0")     # each stage on its own (tests/test_replay.py: the whole run)
     return where
 
 

@@ -45,13 +45,14 @@ LABEL = {"nonholonomic": "{f1, f2} (2.35)", "poisson": "[f1, f2]", "pairing": "<
 
 def numeric(env) -> bool:
     """Whether the bracket is evaluated numerically at states (nhstudy.numeric.bracket) rather than
-    formed symbolically: when the derivation says so, or when the study left the bracket out of
-    its formulations and the system is past the size up to which the symbolic one is formed."""
-    from ..derive import DEFAULT_MAX_DOF, is_numeric
-    status = env.derivation.status.get("bracket")
-    if status == "ok":
+    formed symbolically. A claim wants the symbolic bracket (its value goes into the record, so a
+    refuted bracket can be traced to its Poisson part and to A): symbolic wherever the derivation
+    formed it or could (up to DEFAULT_MAX_DOF coordinates and the default size of M and A)."""
+    from ..derive import DEFAULT_MAX_DOF, too_large
+    if env.derivation.status.get("bracket") == "ok":
         return False
-    return is_numeric(status) or len(env.derivation.primary.q) > DEFAULT_MAX_DOF["bracket"]
+    eq = env.derivation.primary
+    return len(eq.q) > DEFAULT_MAX_DOF["bracket"] or too_large("bracket", eq) is not None
 
 
 def check(spec, env, assume):

@@ -14,7 +14,7 @@ from .manipulator import ManipulatorNotApplicable, calculate_manipulator, skew_d
 __all__ = ["Equations", "Derivation", "derive", "FORMULATIONS", "classify_constraints",
            "calculate_lagrange_dalembert", "calculate_hamiltonian", "calculate_manipulator",
            "calculate_multipliers", "calculate_accelerations", "skew_defect", "frobenius",
-           "FrobeniusResult", "NotApplicable", "register_formulation", "is_numeric"]
+           "FrobeniusResult", "NotApplicable", "register_formulation", "is_numeric", "too_large"]
 
 
 FORMULATIONS = {
@@ -68,7 +68,7 @@ def classify_constraints(model) -> dict:
 
 # Formulations left out of the default set ("all that apply") where they add little and cost much;
 # a study (or caller) that names them still gets them, under the time budget. The bracket is the
-# exception: past these sizes, named or not, it is evaluated numerically at states
+# exception: by default, and past these sizes named or not, it is evaluated numerically at states
 # (nhstudy.numeric.bracket; status "numeric: ...") instead of formed symbolically.
 DEFAULT_MAX_DOF = {"bracket": 6}
 # The symbolic closed forms behind the Hamiltonian (M^-1) and the bracket (M^-1 and (A M^-1 A^T)^-1)
@@ -81,23 +81,27 @@ TIME_BUDGET = None                 # seconds per optional formulation; None: the
 
 
 def _default_skips(model, names, named=False) -> dict:
-    """The formulations left out before any derivation: by default, the bracket without nonholonomic
-    constraints; named or not, the symbolic bracket past DEFAULT_MAX_DOF (evaluated numerically)."""
+    """The formulations left out of the symbolic derivation before it starts. The bracket: without
+    nonholonomic constraints it is the Poisson bracket (skipped unless named); with them it is
+    evaluated at states (status "numeric: ...") unless the study names it, and always past
+    DEFAULT_MAX_DOF coordinates, where its symbolic form grows too fast."""
     skipped = {}
-    if "bracket" in names:
-        dof = len(model.free_coordinates)
-        why = None
-        if not model.nonholonomic:
-            if named:
-                return skipped
-            why = ("the system has no nonholonomic constraints, so the bracket is the Poisson bracket and "
-                   "adds nothing to the Hamiltonian formulation")
-        elif dof > DEFAULT_MAX_DOF["bracket"]:
-            skipped["bracket"] = _numeric_bracket_status(
-                model, f"{dof} coordinates after elimination, more than the {DEFAULT_MAX_DOF['bracket']} up to "
-                       f"which its symbolic form is derived by default (its size grows fast)")
-        if why:
-            skipped["bracket"] = f"skipped: {why}; name it in the study's formulations to derive it anyway"
+    if "bracket" not in names:
+        return skipped
+    dof = len(model.free_coordinates)
+    if not model.nonholonomic:
+        if not named:
+            skipped["bracket"] = ("skipped: the system has no nonholonomic constraints, so the bracket is the "
+                                  "Poisson bracket and adds nothing to the Hamiltonian formulation; name it in "
+                                  "the study's formulations to derive it anyway")
+    elif dof > DEFAULT_MAX_DOF["bracket"]:
+        skipped["bracket"] = _numeric_bracket_status(
+            model, f"{dof} coordinates after elimination, more than the {DEFAULT_MAX_DOF['bracket']} up to "
+                   f"which it is formed symbolically (its size grows fast)")
+    elif not named:
+        skipped["bracket"] = _numeric_bracket_status(
+            model, "the default set evaluates it at states; name bracket in the study's formulations for "
+                   "its symbolic equations")
     return skipped
 
 
@@ -119,7 +123,7 @@ def is_numeric(status) -> bool:
     return str(status).startswith(NUMERIC)
 
 
-def _too_large(name, eq) -> str | None:
+def too_large(name, eq) -> str | None:
     """Why the default set leaves ``name`` out for these Lagrange-d'Alembert equations, or None."""
     if name not in DEFAULT_MAX_OPS:
         return None
@@ -166,7 +170,7 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     budget = min(time_budget or stage_seconds(), stage_seconds())
     for name in names:
         # the size gate applies to a named bracket too: past it, the bracket is evaluated numerically
-        why = None if formulations and name != "bracket" else _too_large(name, eqs["lagrange_dalembert"])
+        why = None if formulations and name != "bracket" else too_large(name, eqs["lagrange_dalembert"])
         if why:
             status[name] = (_numeric_bracket_status(model, why.removeprefix("skipped: ").split("; ")[0])
                             if name == "bracket" else why)
