@@ -346,3 +346,21 @@ def test_an_indefinite_mass_matrix_is_solved_by_lu_not_garbage(tmp_path):
     p = compile(derive(load_system(path), ["lagrange_dalembert"]).primary)
     # x'' = -x, -2 y'' = -y  ->  y'' = y/2
     np.testing.assert_allclose(p.rhs(0.0, [0.3, 0.4, 0.1, 0.2]), [0.1, 0.2, -0.3, 0.2], rtol=1e-14)
+
+
+@pytest.mark.parametrize("name", ["cart_pendulum", "flexible_joint", "rolling_coin"])
+def test_rhs_and_power_come_from_one_core_call(name):
+    """The power Q.u that the driver integrates comes out of the same native calls as the rhs; it
+    equals Q.u compiled on its own, and the batched form equals the single one."""
+    import numpy as np
+    from nhstudy import compile as compile_problem, derive, load_system
+    model = load_system(name)
+    problem = compile_problem(derive(model, ["lagrange_dalembert"]).primary, model.parameter_values)
+    rng = np.random.default_rng(5)
+    X = rng.uniform(-1.0, 1.0, (6, 2 * problem.n))
+    rows, powers = problem.rhs_many_and_power(0.3, X)
+    for x, r, w in zip(X, rows, powers):
+        res, power = problem.rhs_and_power(0.3, x)
+        np.testing.assert_allclose(res, problem.rhs(0.3, x), rtol=0, atol=0)
+        np.testing.assert_allclose(r, res, rtol=1e-12, atol=1e-12)
+        assert power == pytest.approx(problem.power(0.3, x), rel=1e-13, abs=1e-13) and w == pytest.approx(power, rel=1e-13, abs=1e-13)

@@ -93,7 +93,7 @@ UNROLLED_MAX = 40        # coordinates plus constraint rows up to which the solv
 
 
 def _unrolled_solve(K, n, m, core_size, backend):
-    """[u', lambda, flag_M, flag_S] of K z = r as a compiled function of the core's outputs
+    """[q', u', flag_M, flag_S, lambda] of K z = r as a compiled function of the core's outputs
     [q', K (row by row), r], or None (no LLVM or lambda backend, or a system too large to unroll).
     Entries of K that are structurally zero are left out of the factorization."""
     k = n + m
@@ -122,8 +122,9 @@ def _unrolled_solve(K, n, m, core_size, backend):
     else:
         lam, acc = [], yf
         flags.append(se.sympify(1))
-    f_ = se.Lambdify(args, acc + lam + flags, backend=backend, cse=True, real=True)
-    return _Unrolled(f_, n + m + 2)
+    # q' passed through first, so that rhs returns (a view of) this output itself: no copies
+    f_ = se.Lambdify(args, args[:n] + acc + flags + lam, backend=backend, cse=True, real=True)
+    return _Unrolled(f_, 2 * n + 2 + m)
 
 
 class NumericProblem:
@@ -155,7 +156,10 @@ class NumericProblem:
         self.backend = backend
         n, m = self.n, self.m
         K, r = self._saddle_exprs()
-        self._core = self._compile(list(eq.qdot) + _flat(K) + list(r))
+        # one native call gives q', K, r and the power of the forces Q.u (the driver's energy-work
+        # integral needs it at every evaluation; its own call cost 7 us against 4 us for rhs)
+        self._core = self._compile(list(eq.qdot) + _flat(K) + list(r) + [eq.power()])
+        self._power_at = n + (n + m) ** 2 + n + m
         self._lazy = {}
         self._k = n + m
         self._unrolled = _unrolled_solve(K, n, m, self._core.size, self._core.backend)
@@ -166,8 +170,8 @@ class NumericProblem:
         n = self.n
         self._buf = np.empty(1 + 2 * n + len(self.runtime))   # rhs's input and output buffers (not thread-safe)
         self._buf[1 + 2 * n:] = self._pvals
+        self._x_in = self._buf[1:1 + 2 * n]                    # where rhs writes the state
         self._out = np.empty(self._core.size)
-        self._sol = np.empty(n + self.m + 2)
 
     def with_parameters(self, values: dict) -> "NumericProblem":
         """The same compiled problem at other values of its runtime parameters (a light copy: the
@@ -203,6 +207,10 @@ class NumericProblem:
         state = dict(self.__dict__)
         state["equations"] = None
         return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._new_buffers()          # _x_in is a view of _buf: a pickled pair would come back as two arrays
 
     def attach(self, equations):
         """Re-attach the symbolic equations after unpickling (see ``__getstate__``)."""
@@ -248,7 +256,7 @@ class NumericProblem:
         n, k = self.n, self.n + self.m
         qdot = out[..., :n]
         K = out[..., n:n + k * k].reshape(out.shape[:-1] + (k, k))
-        r = out[..., n + k * k:]
+        r = out[..., n + k * k:n + k * k + k]
         return qdot, K, r
 
     def _unrolled_z(self, out):
@@ -257,10 +265,10 @@ class NumericProblem:
         if self._unrolled is None:
             return None
         sol = self._unrolled(out)
-        n, m = self.n, self.m
-        if not (sol[n + m] > SINGULAR_RTOL and sol[n + m + 1] > SINGULAR_RTOL):
+        n = self.n
+        if not (sol[2 * n] > SINGULAR_RTOL and sol[2 * n + 1] > SINGULAR_RTOL):
             return None
-        return np.concatenate((sol[:n], -sol[n:n + m]))
+        return np.concatenate((sol[n:2 * n], -sol[2 * n + 2:]))
 
     def _singular(self, t, x, detail):
         what = "saddle-point matrix [[M, A^T], [A, 0]]" if self.m else "mass matrix"
@@ -288,27 +296,29 @@ class NumericProblem:
     def rhs(self, t, x) -> np.ndarray:
         """(q', u') at one state, the multipliers eliminated."""
         self.counters["rhs"] += 1
-        buf = self._buf
-        buf[0] = t
+        self._buf[0] = t
         try:
-            buf[1:1 + 2 * self.n] = x
+            self._x_in[:] = x
         except ValueError:
             self._point(t, x)            # raises the message that names the state
             raise
-        out = self._core.into(buf, self._out)
+        out = self._core.into(self._buf, self._out)
+        u = self._unrolled
         n = self.n
+        if u is not None:
+            sol = u.into(out, np.empty(u.size))
+            if sol[2 * n] > SINGULAR_RTOL and sol[2 * n + 1] > SINGULAR_RTOL:     # two native calls sufficed
+                return sol[:2 * n]
         res = np.empty(2 * n)
         res[:n] = out[:n]
-        u = self._unrolled
-        if u is not None:
-            sol = u.into(out, self._sol)
-            i = n + self.m
-            if sol[i] > SINGULAR_RTOL and sol[i + 1] > SINGULAR_RTOL:     # two native calls sufficed
-                res[n:] = sol[:n]
-                return res
         _, K, r = self._split(out)
         res[n:] = self._solve(K, r, t, x)[:n]     # LU: an indefinite M is solved; a singular one raises
         return res
+
+    def rhs_and_power(self, t, x):
+        """(rhs(t, x), the power Q.u of the forces there): the same native calls as :meth:`rhs`."""
+        res = self.rhs(t, x)
+        return res, float(self._out[self._power_at])
 
     def rhs_many(self, t, X, singular="raise") -> np.ndarray:
         """rhs at many states: X has one state per row; t a scalar or one time per row.
@@ -319,10 +329,18 @@ class NumericProblem:
         :meth:`rhs` does. ``singular="raise"`` raises SingularSystemError for a singular row;
         ``"nan"`` fills that row with NaN instead (an ensemble finds which member failed and why by
         calling :meth:`rhs` on it)."""
+        return self._rhs_many(t, X, singular)[0]
+
+    def rhs_many_and_power(self, t, X, singular="raise"):
+        """(rhs_many(t, X), the power Q.u of the forces at each row): the same native calls."""
+        res, out = self._rhs_many(t, X, singular)
+        return res, np.asarray(out[:, self._power_at], dtype=float).copy()
+
+    def _rhs_many(self, t, X, singular):
         X = np.asarray(X, dtype=float)
         if X.ndim != 2:
             X = np.atleast_2d(X)
-        N, n, m = X.shape[0], self.n, self.m
+        N, n = X.shape[0], self.n
         if X.shape[1] != 2 * n:
             self._point(0.0, X)                     # raises the message that names the state
         self.counters["rhs"] += N
@@ -338,11 +356,11 @@ class NumericProblem:
         if self._unrolled is not None and N:
             sol = self._unrolled._f(out)
             with np.errstate(invalid="ignore"):
-                ok = (sol[:, n + m] > SINGULAR_RTOL) & (sol[:, n + m + 1] > SINGULAR_RTOL)
+                ok = (sol[:, 2 * n] > SINGULAR_RTOL) & (sol[:, 2 * n + 1] > SINGULAR_RTOL)
             if ok.all():
-                res[:, n:] = sol[:, :n]
-                return res
-            res[ok, n:] = sol[ok, :n]
+                res[:, n:] = sol[:, n:2 * n]
+                return res, out
+            res[ok, n:] = sol[ok, n:2 * n]
         else:
             ok = np.zeros(N, dtype=bool)
         for i in np.flatnonzero(~ok):
@@ -353,7 +371,7 @@ class NumericProblem:
                 if singular == "raise":
                     raise
                 res[i] = np.nan
-        return res
+        return res, out
 
     def energy_many(self, t, X) -> np.ndarray:
         """The energy at many states (one per row of X), one compiled call."""

@@ -138,7 +138,7 @@ class _BatchF:
         self.calls = 0
         self.singular = {}            # row -> message, rows singular in a stage since the last clear
         eq = problem.equations
-        self._power = problem.evaluate([eq.power()]) if system.has_forces else None
+        self._power = bool(system.has_forces)      # Q.u comes with the batched rhs (rhs_many_and_power)
         from .system import energy_balance_terms
         extra, affine, _ = energy_balance_terms(eq)
         self._extra = problem.evaluate([extra]) if extra is not None else None
@@ -150,7 +150,10 @@ class _BatchF:
         X = Y[:, :-1]
         out = np.empty_like(Y)
         p = self.problem
-        out[:, :-1] = p.rhs_many(t, X, singular="nan")
+        if self._power:
+            out[:, :-1], power = p.rhs_many_and_power(t, X, singular="nan")    # Q.u from the same calls
+        else:
+            out[:, :-1], power = p.rhs_many(t, X, singular="nan"), None
         bad = np.flatnonzero(np.isnan(out[:, -2]) & np.all(np.isfinite(X), axis=1)) \
             if np.isnan(out[:, -2]).any() else ()
         for i in bad:
@@ -160,12 +163,12 @@ class _BatchF:
                     self.singular[int(i)] = "the right-hand side is not finite"
                 except Exception as exc:  # noqa: BLE001 - the member's reason
                     self.singular[int(i)] = _reason(exc)
-        if self._power is None and self._extra is None and not self._affine:
+        if not self._power and self._extra is None and not self._affine:
             out[:, -1] = 0.0
             return out.ravel()
         w = np.zeros(Y.shape[0])
-        if self._power is not None:
-            w += np.asarray(self._power(t, X), dtype=float).reshape(-1)
+        if power is not None:
+            w += power
         if self._extra is not None:
             w += np.asarray(self._extra(t, X), dtype=float).reshape(-1)
         if self._affine:

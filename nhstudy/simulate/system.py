@@ -138,6 +138,10 @@ class SimSystem:
     def F(self, t, y):
         x = y[:-1]
         out = np.empty_like(y)
+        if self.has_forces and self._extra is None and not self._affine and self.stabilize != "baumgarte":
+            self.nfev += 1
+            out[:-1], out[-1] = self.problem.rhs_and_power(t, x)     # one pair of native calls
+            return out
         out[:-1] = self.rhs(t, x)
         out[-1] = self.power(t, x)
         return out
