@@ -17,8 +17,26 @@ from nhstudy.cache.store import entries
 from nhstudy.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
-STUDY = (ROOT / "studies" / "knife_edge.yaml").read_text(encoding="utf-8").replace(
-    "system: ../systems/knife_edge.yaml", f"system: {ROOT / 'systems' / 'knife_edge.yaml'}")
+# a small study: one short simulation, one claim, the knife edge's symmetries
+STUDY = f"""\
+title: a small knife edge
+system: {ROOT / 'systems' / 'knife_edge.yaml'}
+formulations: [lagrange_dalembert]
+simulations:
+  - name: spin
+    initial: {{x: 0, y: 0, phi: 0, dot(x): 1, dot(phi): 1}}
+    t_end: 20
+    method: DOP853
+    rtol: 1.0e-10
+    atol: 1.0e-12
+    samples: 50
+checks:
+  energy_drift: 1.0e-8
+claims:
+  - name: "(98) the turning rate is constant"
+    rate: dot(phi)
+    equals: 0
+"""
 
 
 @pytest.fixture
