@@ -172,6 +172,12 @@ class NumericProblem:
         self._buf[1 + 2 * n:] = self._pvals
         self._x_in = self._buf[1:1 + 2 * n]                    # where rhs writes the state
         self._out = np.empty(self._core.size)
+        # the native entry points themselves, bound once: rhs is two calls of these and little else
+        self._core_call = self._core.into
+        if self._core._f is not None and self._core.backend in ("llvm", "lambda"):
+            self._core_call = self._core._f.unsafe_real
+        self._unrolled_call = self._unrolled._f.unsafe_real if self._unrolled is not None else None
+        self._unrolled_size = self._unrolled.size if self._unrolled is not None else 0
 
     def with_parameters(self, values: dict) -> "NumericProblem":
         """The same compiled problem at other values of its runtime parameters (a light copy: the
@@ -206,6 +212,8 @@ class NumericProblem:
         # no compiled code at all
         state = dict(self.__dict__)
         state["equations"] = None
+        for bound in ("_core_call", "_unrolled_call", "_x_in"):     # rebuilt by __setstate__
+            state.pop(bound, None)
         return state
 
     def __setstate__(self, state):
@@ -302,11 +310,12 @@ class NumericProblem:
         except ValueError:
             self._point(t, x)            # raises the message that names the state
             raise
-        out = self._core.into(self._buf, self._out)
-        u = self._unrolled
+        out = self._out
+        self._core_call(self._buf, out)
         n = self.n
-        if u is not None:
-            sol = u.into(out, np.empty(u.size))
+        if self._unrolled_call is not None:
+            sol = np.empty(self._unrolled_size)
+            self._unrolled_call(out, sol)
             if sol[2 * n] > SINGULAR_RTOL and sol[2 * n + 1] > SINGULAR_RTOL:     # two native calls sufficed
                 return sol[:2 * n]
         res = np.empty(2 * n)
