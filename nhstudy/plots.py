@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["simulation_figures", "solution_figure", "comparison_figure", "ensemble_figures"]
+__all__ = ["simulation_figures", "solution_figure", "comparison_figure", "ensemble_figures", "save_figure"]
 
 
 def _plt():
@@ -53,16 +53,24 @@ def _plain_offsets(ax, values):
             ax.set_ylim(lo - 0.01 * scale, hi + 0.01 * scale)
 
 
-def _save(fig, out_dir: Path, stem: str, section: str, key: str, title: str):
+def save_figure(fig, out_dir: Path, stem: str, *, dpi: int = 100, tight: bool = False) -> tuple:
+    """figures/STEM.svg and .png under ``out_dir``, without the date or software stamps (the same
+    figure is the same bytes, run after run); the figure is closed. Returns the two relative paths."""
     plt = _plt()
-    _plain_log_labels(fig)
-    folder = out_dir / "figures"
+    folder = Path(out_dir) / "figures"
     folder.mkdir(parents=True, exist_ok=True)
     svg, png = folder / f"{stem}.svg", folder / f"{stem}.png"
-    fig.savefig(svg, metadata={"Date": None})
-    fig.savefig(png, dpi=100, metadata={"Software": None})
+    extra = {"bbox_inches": "tight"} if tight else {}
+    fig.savefig(svg, metadata={"Date": None}, **extra)
+    fig.savefig(png, dpi=dpi, metadata={"Software": None}, **extra)
     plt.close(fig)
-    return {"section": section, "key": key, "title": title, "svg": f"figures/{svg.name}", "png": f"figures/{png.name}"}
+    return f"figures/{svg.name}", f"figures/{png.name}"
+
+
+def _save(fig, out_dir: Path, stem: str, section: str, key: str, title: str):
+    _plain_log_labels(fig)
+    svg, png = save_figure(fig, out_dir, stem)
+    return {"section": section, "key": key, "title": title, "svg": svg, "png": png}
 
 
 DRAWABLE = 1e250        # larger values are left out: matplotlib's transforms overflow near 1e308

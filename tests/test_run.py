@@ -304,3 +304,26 @@ def test_report_renders_again_from_results_json_without_computing(knife_report, 
 def test_report_of_a_folder_without_results_is_exit_2(tmp_path):
     result = CliRunner().invoke(main, ["report", str(tmp_path)])
     assert result.exit_code == 2 and "results.json: not found" in result.output
+
+
+def test_one_figure_helper_writes_the_same_bytes_each_time(tmp_path):
+    """nhstudy.plots.save_figure (every figure of a report goes through it, the equilibria's and the
+    sweeps' too): no date or software stamp, so drawing the same figure twice gives the same files."""
+    import time
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from nhstudy.plots import save_figure
+    out = []
+    for k, tight in enumerate((False, False, True, True)):
+        fig, ax = plt.subplots()
+        ax.plot([0, 1, 2], [0, 1, 4])
+        folder = tmp_path / str(k)
+        svg, png = save_figure(fig, folder, "f", dpi=110 if tight else 100, tight=tight)
+        assert (svg, png) == ("figures/f.svg", "figures/f.png") and not plt.get_fignums()
+        out.append(((folder / svg).read_bytes(), (folder / png).read_bytes()))
+        time.sleep(1.1)                      # a date stamp, were there one, would differ
+    assert out[0] == out[1] and out[2] == out[3] and out[0] != out[2]
+    assert b"<dc:date>" not in out[0][0]

@@ -36,13 +36,8 @@ def _series(rec, branch, part):
 
 
 def _save(fig, out_dir: Path, stem: str):
-    folder = Path(out_dir) / "figures"
-    folder.mkdir(parents=True, exist_ok=True)
-    svg, png = folder / f"{stem}.svg", folder / f"{stem}.png"
-    fig.savefig(svg, bbox_inches="tight")
-    fig.savefig(png, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    return str(svg.relative_to(out_dir)), str(png.relative_to(out_dir))
+    from ..plots import save_figure
+    return save_figure(fig, out_dir, stem, dpi=110, tight=True)
 
 
 CURVE_COLORS = ("#264653", "#e76f51", "#2a9d8f", "#8d5a97", "#e9c46a", "#577590", "#f4a261", "#90be6d",
