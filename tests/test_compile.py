@@ -11,17 +11,26 @@ from nhstudy.numeric import NotCompiledError, available_backends, require_proble
 from conftest import SYSTEMS
 
 ALL = sorted(p.stem for p in SYSTEMS.glob("*.yaml"))
+# the bicycle's cases of the field-by-field checks take 40 s; the other body-form systems cover the
+# same code in the default set, the bicycle's run with -m slow
+HEAVY = {"whipple_bicycle"}
+CASES = [pytest.param(n, marks=pytest.mark.slow) if n in HEAVY else n for n in ALL]
+
+
+class _Derivations(dict):
+    """Each system derived on first use (a deselected case does not pay for its derivation)."""
+
+    def __missing__(self, name):
+        model = load_system(SYSTEMS / f"{name}.yaml")
+        # a body-form system (3-D bodies) is checked against its own T instead of the Hamiltonian,
+        # whose symbolic inverse is too large for it (see _second_formulation)
+        value = self[name] = derive(model, ["lagrange_dalembert"] + ([] if model.elements else ["hamiltonian"]))
+        return value
 
 
 @pytest.fixture(scope="module")
 def derivations():
-    out = {}
-    for name in ALL:
-        model = load_system(SYSTEMS / f"{name}.yaml")
-        # a body-form system (3-D bodies) is checked against its own T instead of the Hamiltonian,
-        # whose symbolic inverse is too large for it (see _second_formulation)
-        out[name] = derive(model, ["lagrange_dalembert"] + ([] if model.elements else ["hamiltonian"]))
-    return out
+    return _Derivations()
 
 
 def random_q(name, problem, rng):
@@ -185,7 +194,7 @@ def test_singular_saddle_system_raises(derivations):
 
 
 # -- Jacobian --------------------------------------------------------------------------------------
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", CASES)
 @pytest.mark.parametrize("formulation", ["lagrange_dalembert", "hamiltonian"])
 def test_jacobian_matches_central_differences(derivations, name, formulation):
     eqs = derivations[name].equations.get(formulation)
@@ -218,7 +227,7 @@ def _second_formulation(d, name):
     return calculate_lagrange_dalembert(replace(d.model, elements=(), hand_kinetic=None))
 
 
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", CASES)
 def test_lagrange_dalembert_and_hamiltonian_give_the_same_field(derivations, name):
     d = derivations[name]
     pars = CART if name == "cart_pendulum" else None
@@ -321,7 +330,7 @@ def test_runtime_parameters_change_without_compiling_again(derivations):
         shared.with_parameters({"m1": 3.0})
 
 
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", CASES)
 def test_the_unrolled_solve_agrees_with_lapack_lu(derivations, name):
     # the right-hand side's second native call (L D L^T of M and of the Schur complement) against
     # numpy's LU of the same K and r, at random admissible states
