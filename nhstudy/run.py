@@ -371,12 +371,8 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
         raise
     outcome.out_dir = out_dir
     _evict_cache()
-    from .summary import summary_lines
-    lines = summary_lines(outcome.results, out_dir, outcome.files, outcome.exit_code)
-    if quiet:      # CI: silent when all is well; what failed, and where to look, when not
-        lines = [ln for ln in lines if ln.lstrip().startswith(("FAILED", "REGRESSED", "result", "report"))] \
-            if outcome.exit_code else []
-    progress.summary(lines)
+    from .summary import shown_summary
+    progress.summary(shown_summary(outcome.results, out_dir, outcome.files, outcome.exit_code, quiet))
     return outcome
 
 
@@ -558,8 +554,8 @@ def _replayable(ctx, outcome, replay_key) -> bool:
     """Whether the run may be replayed for the same inputs: every stage result stored (none
     depends on the machine), the derivation complete, no section failed, and the study read is
     the one the key hashed."""
-    from .cache import _timed_out
-    return (replay_key is not None and not ctx.stages.unstored and not _timed_out(ctx.derivation)
+    from .cache import timed_out
+    return (replay_key is not None and not ctx.stages.unstored and not timed_out(ctx.derivation)
             and "errors" not in outcome.results and not ctx.study.sweeps
             and replay_key["files"].get("study") == ctx.study.sha256
             and replay_key["files"].get("system") == ctx.model.sha256)

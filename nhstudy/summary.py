@@ -4,9 +4,19 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["summary_lines", "MAX_CLAIMS_LISTED"]
+__all__ = ["summary_lines", "shown_summary", "MAX_CLAIMS_LISTED"]
 
 MAX_CLAIMS_LISTED = 10     # refuted/undetermined claims named in the summary (must_hold ones always)
+
+
+def shown_summary(results: dict, out_dir, files, exit_code: int, quiet: bool) -> list:
+    """The lines of the final table a run shows: all of them, or with ``quiet`` (CI) none when all
+    is well and what failed, and where to look, when not."""
+    lines = summary_lines(results, out_dir, files, exit_code)
+    if quiet:
+        lines = [ln for ln in lines if ln.lstrip().startswith(("FAILED", "REGRESSED", "result", "report"))] \
+            if exit_code else []
+    return lines
 
 
 def summary_lines(results: dict, out_dir, files, exit_code: int) -> list:

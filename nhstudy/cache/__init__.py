@@ -32,7 +32,7 @@ from .. import __version__
 from .store import FORMAT, read_entry, stats, write_entry
 
 __all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "lookup", "derive_key", "stats",
-           "enabled", "code_fingerprint", "FORMAT"]
+           "enabled", "code_fingerprint", "timed_out", "FORMAT"]
 
 # the code a cached result depends on: a change to any of these files invalidates every entry
 _CODE = ("expr.py", "model.py", "bodies", "derive", "numeric", "cache")
@@ -84,7 +84,8 @@ def derive_key(model, formulations=None) -> str:
     return key_of(_derive_inputs(model, formulations))
 
 
-def _timed_out(der) -> bool:
+def timed_out(der) -> bool:
+    """Whether a formulation of the derivation was stopped by a time limit (machine-dependent)."""
     return any("took longer than" in str(s) for s in der.status.values())
 
 
@@ -108,7 +109,7 @@ def cached_derive(model, formulations=None):
             return hit
     stats["derive_miss"] += 1
     result = derive(model, formulations)
-    if _timed_out(result):
+    if timed_out(result):
         stats["not_stored"] += 1
         return result
     try:

@@ -125,7 +125,7 @@ def replay_run(inputs, out_dir=None, quiet=False, stream=None, command=None):
     none (or it is damaged: counted, and the run computes and stores it again)."""
     from ..outdir import check_out_dir, release, staging_dir, swap_in
     from ..progress import Progress, RunOutcome, default_out_dir
-    from ..summary import summary_lines
+    from ..summary import shown_summary
     if inputs is None:
         return None
     t0 = time.perf_counter()
@@ -170,11 +170,7 @@ def replay_run(inputs, out_dir=None, quiet=False, stream=None, command=None):
     stats["run_hit"] += 1
     names = [n for n in ("report.html", "report.pdf") if n in files] + ["results.json"]
     outcome = RunOutcome(int(payload["exit_code"]), out_dir, results, names)
-    lines = summary_lines(results, out_dir, names, outcome.exit_code)
-    if quiet:
-        lines = [ln for ln in lines if ln.lstrip().startswith(("FAILED", "REGRESSED", "result", "report"))] \
-            if outcome.exit_code else []
-    progress.summary(lines)
+    progress.summary(shown_summary(results, out_dir, names, outcome.exit_code, quiet))
     return outcome
 
 

@@ -48,11 +48,11 @@ def numeric(env) -> bool:
     formed symbolically. A claim wants the symbolic bracket (its value goes into the record, so a
     refuted bracket can be traced to its Poisson part and to A): symbolic wherever the derivation
     formed it or could (up to DEFAULT_MAX_DOF coordinates and the default size of M and A)."""
-    from ..derive import DEFAULT_MAX_DOF, too_large
+    from ..derive import DEFAULT_MAX_DOF, size_reason
     if env.derivation.status.get("bracket") == "ok":
         return False
     eq = env.derivation.primary
-    return len(eq.q) > DEFAULT_MAX_DOF["bracket"] or too_large("bracket", eq) is not None
+    return len(eq.q) > DEFAULT_MAX_DOF["bracket"] or size_reason("bracket", eq) is not None
 
 
 def check(spec, env, assume):

@@ -14,7 +14,8 @@ from .manipulator import ManipulatorNotApplicable, calculate_manipulator, skew_d
 __all__ = ["Equations", "Derivation", "derive", "FORMULATIONS", "classify_constraints",
            "calculate_lagrange_dalembert", "calculate_hamiltonian", "calculate_manipulator",
            "calculate_multipliers", "calculate_accelerations", "skew_defect", "frobenius",
-           "FrobeniusResult", "NotApplicable", "register_formulation", "is_numeric", "too_large"]
+           "FrobeniusResult", "NotApplicable", "register_formulation", "is_numeric",
+           "size_reason"]
 
 
 FORMULATIONS = {
@@ -123,8 +124,18 @@ def is_numeric(status) -> bool:
     return str(status).startswith(NUMERIC)
 
 
-def too_large(name, eq) -> str | None:
+def _too_large(name, eq) -> str | None:
     """Why the default set leaves ``name`` out for these Lagrange-d'Alembert equations, or None."""
+    why = size_reason(name, eq)
+    if why is None:
+        return None
+    return (f"skipped: too large for the default set: {why}; the Lagrange-d'Alembert form covers this system, "
+            f"and naming {name} in the study's formulations derives it anyway (under the time limit)")
+
+
+def size_reason(name, eq) -> str | None:
+    """What makes the closed forms of ``name`` too large for the default set (the coupling of M, or
+    the operations in M and A), or None when they are within its sizes."""
     if name not in DEFAULT_MAX_OPS:
         return None
     from .budget import ops
@@ -140,8 +151,7 @@ def too_large(name, eq) -> str | None:
         why = f"{what} more than {limit} operations"
     else:
         return None
-    return (f"skipped: too large for the default set: {why}; the Lagrange-d'Alembert form covers this system, "
-            f"and naming {name} in the study's formulations derives it anyway (under the time limit)")
+    return why
 
 
 def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) -> Derivation:
@@ -170,10 +180,12 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     budget = min(time_budget or stage_seconds(), stage_seconds())
     for name in names:
         # the size gate applies to a named bracket too: past it, the bracket is evaluated numerically
-        why = None if formulations and name != "bracket" else too_large(name, eqs["lagrange_dalembert"])
-        if why:
-            status[name] = (_numeric_bracket_status(model, why.removeprefix("skipped: ").split("; ")[0])
-                            if name == "bracket" else why)
+        if name == "bracket":
+            if why := size_reason(name, eqs["lagrange_dalembert"]):
+                status[name] = _numeric_bracket_status(model, f"too large for the default set: {why}")
+                continue
+        elif not formulations and (why := _too_large(name, eqs["lagrange_dalembert"])):
+            status[name] = why
             continue
         try:
             with time_limit(budget, f"the {name} formulation"):

@@ -59,18 +59,16 @@ def _follow(lam_ref, lam, zeros):
 
 def _align(la, lb, tiny):
     """(la, lb, zeros): the two ends' spectra with their family directions (|lambda| <= tiny at that
-    end) first and the other eigenvalues of lb matched to la's by least total distance. The records'
-    own order follows each eigenvalue along the grid, which can pair a zero with an eigenvalue that
-    is near 0 at one end (the bicycle's capsize mode at 6 m/s, -0.004) and so hide its crossing."""
+    end) first and the other eigenvalues of lb matched to la's (``_follow``). The records' own order
+    follows each eigenvalue along the grid, which can pair a zero with an eigenvalue that is near 0
+    at one end (the bicycle's capsize mode at 6 m/s, -0.004) and so hide its crossing."""
     za, zb = np.abs(la) <= tiny, np.abs(lb) <= tiny
     if len(la) != len(lb) or za.sum() != zb.sum():
         zeros = [i for i in range(len(la)) if za[i] and i < len(lb) and zb[i]]
         return la, lb, zeros
-    nz = int(za.sum())
-    ra_, rb_ = la[~za], lb[~zb]
-    _, cols = linear_sum_assignment(np.abs(ra_[:, None] - rb_[None, :])) if len(ra_) else (None, [])
-    return (np.concatenate((la[za], ra_)), np.concatenate((lb[zb], rb_[np.asarray(cols, dtype=int)])),
-            list(range(nz)))
+    zeros = list(range(int(za.sum())))
+    la = np.concatenate((la[za], la[~za]))
+    return la, _follow(la, lb, zeros), zeros
 
 
 def locate_changes(E, spec, pts, records, state_of) -> list:
@@ -92,8 +90,10 @@ def locate_changes(E, spec, pts, records, state_of) -> list:
 def _locate(E, spec, pa, pb, ra, rb, state_of):
     la = np.array([complex(*e) for e in ra["eigenvalues"]])
     lb = np.array([complex(*e) for e in rb["eigenvalues"]])
-    tiny = 1e-9 * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
-    la, lb, zeros = _align(la, lb, tiny)
+    # 0 as computed: below ROUNDOFF of the Jacobian's scale (a family direction; a real part that
+    # falls to 0 and stays)
+    roundoff = ROUNDOFF * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
+    la, lb, zeros = _align(la, lb, roundoff)
     unstable_side = la if ra["stability"] == UNSTABLE else lb
     k = int(np.argmax(np.where(np.isin(np.arange(len(la)), zeros), -np.inf, unstable_side.real)))
     # each end: [v, z, spectrum, g (the crossing real part), g as used by the Illinois step]
@@ -106,7 +106,6 @@ def _locate(E, spec, pa, pb, ra, rb, state_of):
     # a real part that sits at 0 on the stable side is 0 to roundoff, not to the stage's stability
     # tolerance: a genuine crossing whose stable end is merely close to the axis (the bicycle's
     # capsize mode at 6 m/s, -0.004) is followed to its root, not to where the verdict flips
-    roundoff = ROUNDOFF * max(1.0, float(ra.get("scale") or 1.0), float(rb.get("scale") or 1.0))
     if not (ends[0][3] * ends[1][3] < 0 and stable_g < -roundoff):
         # the real part does not clearly change sign (it falls to 0 and stays: a reversible system)
         return _bisect_verdict(E, spec, pa, pb, ra, rb, rec, state_of)

@@ -94,8 +94,11 @@ class NumericBracket:
     def structure(self, t, x):
         """(Pi, Xi, A) at the state x = (q, u): the Poisson tensor, the constraint covectors as
         columns (dc_1..dc_m, tau*phi_1..tau*phi_m) and the matrix A of (2.31)."""
-        n, m = self.n, self.m
         K, J, _, _, A, C = self._blocks(t, x)
+        return self._structure(K, J, A, C)
+
+    def _structure(self, K, J, A, C):
+        n, m = self.n, self.m
         Kinv = np.linalg.inv(K)
         NK = Kinv @ J @ Kinv
         Pi = np.zeros((2 * n, 2 * n))
@@ -111,7 +114,7 @@ class NumericBracket:
         n = self.n
         x = np.asarray(x, dtype=float)
         K, J, dLdq, Q, A, C = self._blocks(t, x)
-        Pi, Xi, Am = self.structure(t, x)
+        Pi, Xi, Am = self._structure(K, J, A, C)
         u = x[n:]
         gradE = np.concatenate((J.T @ u - dLdq, K @ u))
         X = Pi.T @ gradE

@@ -113,6 +113,9 @@ class SimSystem:
         extra, self._affine, _ = energy_balance_terms(problem.equations)
         self._extra = problem.evaluate(extra) if extra is not None else None
         self.has_work = self.has_forces or self._extra is not None or self._affine
+        # the power is all of dW/dt and comes out of the rhs's own core call (rhs_and_power)
+        self._power_with_rhs = (self.has_forces and self._extra is None and not self._affine
+                                and stabilize != "baumgarte")
         self._domain = domain_functions(problem.equations) if domain else []
         self._domain_f = problem.evaluate([e for e, _ in self._domain]) if self._domain else None
 
@@ -138,7 +141,7 @@ class SimSystem:
     def F(self, t, y):
         x = y[:-1]
         out = np.empty_like(y)
-        if self.has_forces and self._extra is None and not self._affine and self.stabilize != "baumgarte":
+        if self._power_with_rhs:
             self.nfev += 1
             out[:-1], out[-1] = self.problem.rhs_and_power(t, x)     # one pair of native calls
             return out
