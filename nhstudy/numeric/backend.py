@@ -4,6 +4,9 @@ Backends, best first (``NHSTUDY_BACKEND`` or the ``backend`` argument picks one)
   ``llvm``     symengine ``Lambdify(backend='llvm', cse=True)``: machine code through LLVM
   ``lambda``   symengine ``Lambdify(backend='lambda', cse=True)``: symengine's own evaluator
   ``numpy``    ``sympy.lambdify(modules='numpy', cse=True)``: the fallback without symengine
+  ``c``        llvm (or lambda) for every vector, and the right-hand side of a NumericProblem as one C
+               function built with the machine's C compiler (numeric/native.py); never the default:
+               only where ``NHSTUDY_BACKEND=c`` or ``backend="c"`` asks for it
 Measured (benchmarks/backends.py, n-link rhs core): llvm is the fastest to evaluate; see the report.
 """
 from __future__ import annotations
@@ -13,7 +16,8 @@ import os
 import numpy as np
 import sympy as sp
 
-__all__ = ["Compiled", "compile_vector", "available_backends", "default_backend", "to_symengine"]
+__all__ = ["Compiled", "compile_vector", "available_backends", "default_backend", "to_symengine",
+           "vector_backend", "symengine_vector"]
 
 try:  # pragma: no cover - depends on the installation
     import symengine as se
@@ -48,14 +52,42 @@ def available_backends() -> tuple:
     return tuple(out)
 
 
+def _check_backend(name: str, origin: str) -> str:
+    if name == "c":
+        from .native import native_unavailable
+        why = native_unavailable() or (None if se is not None else "symengine is not installed")
+        if why:
+            raise ValueError(f"{origin}: the c backend is not available here: {why}; "
+                             f"available: {', '.join(available_backends())}")
+        return name
+    if name not in available_backends():
+        raise ValueError(f"{origin}: the backend {name!r} is not available here; "
+                         f"available: {', '.join(available_backends())}, c")
+    return name
+
+
+def vector_backend(name: str) -> str:
+    """The backend that compiles plain vectors for ``name`` (``c`` compiles them through symengine)."""
+    if name == "c":
+        return "llvm" if "llvm" in available_backends() else "lambda"
+    return name
+
+
 def default_backend() -> str:
     wanted = os.environ.get("NHSTUDY_BACKEND")
     if wanted:
-        if wanted not in available_backends():
-            raise ValueError(f"NHSTUDY_BACKEND={wanted!r} is not available here; "
-                             f"available: {', '.join(available_backends())}")
-        return wanted
+        return _check_backend(wanted, f"NHSTUDY_BACKEND={wanted!r}")
     return available_backends()[0]
+
+
+def symengine_vector(args, exprs):
+    """(renamed arguments, expressions) in symengine, as the llvm and lambda backends compile them:
+    symengine's CSE names its temporaries x0, x1, ... and would silently confuse them with a user's
+    coordinate called x1, so the arguments are renamed: a[0], a[1], ..., the names the c backend's
+    code reads them by (renaming after the CSE-friendly build costs symengine's CSE minutes)."""
+    sargs = [se.Symbol(f"a[{i}]") for i in range(len(args))]
+    rename = {se.sympify(a): s for a, s in zip(args, sargs)}
+    return sargs, [_resolve_derivatives(se.sympify(e)).xreplace(rename) for e in exprs]
 
 
 def to_symengine(expr):
@@ -97,19 +129,18 @@ class Compiled:
     the result is 2-D (one row per point).
     """
 
-    def __init__(self, args, exprs, backend: str | None = None):
-        self.backend = backend or default_backend()
+    def __init__(self, args, exprs, backend: str | None = None, keep_symbolic: bool = False):
+        self.backend = vector_backend(_check_backend(backend, "compile") if backend else default_backend())
         self.nargs = len(args)
         self.size = len(exprs)
+        self.symbolic = None        # (arguments, expressions) in symengine, where keep_symbolic asks
         if self.size == 0:
             self._f = None
         elif self.backend in ("llvm", "lambda"):
-            # rename the arguments: symengine's CSE names its temporaries x0, x1, ... and would
-            # silently confuse them with a user's coordinate called x1
-            sargs = [se.Symbol(f"_nhs_arg{i}") for i in range(len(args))]
-            rename = {se.sympify(a): s for a, s in zip(args, sargs)}
-            sexprs = [_resolve_derivatives(se.sympify(e)).xreplace(rename) for e in exprs]
+            sargs, sexprs = symengine_vector(args, exprs)
             self._f = se.Lambdify(sargs, sexprs, backend=self.backend, cse=True, real=True)
+            if keep_symbolic:
+                self.symbolic = (sargs, sexprs)
         elif self.backend == "numpy":
             pargs = [sp.Dummy(f"a{i}") for i in range(len(args))]
             by_name = {a.name: d for a, d in zip(args, pargs)}
@@ -143,5 +174,5 @@ class Compiled:
         return out.reshape(values.shape[:-1] + (self.size,))
 
 
-def compile_vector(args, exprs, backend: str | None = None) -> Compiled:
-    return Compiled(args, list(exprs), backend)
+def compile_vector(args, exprs, backend: str | None = None, keep_symbolic: bool = False) -> Compiled:
+    return Compiled(args, list(exprs), backend, keep_symbolic)

@@ -17,6 +17,10 @@ is below SINGULAR_RTOL (M singular, or not positive definite, or dependent const
 system is solved by LAPACK's LU with partial pivoting instead, which either solves it (an
 indefinite M) or raises SingularSystemError; it is never garbage. Everything else (energy,
 residuals, the Jacobian, user expressions) is compiled on first use. No sympy work happens per call.
+
+With backend ``c`` the core and the unrolled solve are also written as one C function
+(numeric/native.py) that replaces ``rhs`` on the instance: one call, and this path only off its
+fast path.
 """
 from __future__ import annotations
 
@@ -92,14 +96,15 @@ class _Unrolled:
 UNROLLED_MAX = 40        # coordinates plus constraint rows up to which the solve is unrolled
 
 
-def _unrolled_solve(K, n, m, core_size, backend):
-    """[q', u', flag_M, flag_S, lambda] of K z = r as a compiled function of the core's outputs
-    [q', K (row by row), r], or None (no LLVM or lambda backend, or a system too large to unroll).
-    Entries of K that are structurally zero are left out of the factorization."""
+def _unrolled_exprs(K, n, m, core_size):
+    """(arguments, [q', u', flag_M, flag_S, lambda]) of K z = r, symbolic in the core's outputs
+    [q', K (row by row), r] (symengine), or None (no symengine, or a system too large to unroll).
+    Entries of K that are structurally zero are left out of the factorization. The arguments are
+    named o[0], o[1], ..., as the c backend's code reads them (see symengine_vector)."""
     k = n + m
-    if se is None or backend not in ("llvm", "lambda") or k > UNROLLED_MAX:
+    if se is None or k > UNROLLED_MAX:
         return None
-    args = [se.Symbol(f"_nhs_u{i}") for i in range(core_size)]
+    args = [se.Symbol(f"o[{i}]") for i in range(core_size)]
     zero = se.sympify(0)
 
     def entry(i, j):
@@ -123,8 +128,7 @@ def _unrolled_solve(K, n, m, core_size, backend):
         lam, acc = [], yf
         flags.append(se.sympify(1))
     # q' passed through first, so that rhs returns (a view of) this output itself: no copies
-    f_ = se.Lambdify(args, args[:n] + acc + flags + lam, backend=backend, cse=True, real=True)
-    return _Unrolled(f_, 2 * n + 2 + m)
+    return args, args[:n] + acc + flags + lam
 
 
 class NumericProblem:
@@ -158,13 +162,22 @@ class NumericProblem:
         K, r = self._saddle_exprs()
         # one native call gives q', K, r and the power of the forces Q.u (the driver's energy-work
         # integral needs it at every evaluation; its own call cost 7 us against 4 us for rhs)
-        self._core = self._compile(list(eq.qdot) + _flat(K) + list(r) + [eq.power()])
+        self._core = self._compile(list(eq.qdot) + _flat(K) + list(r) + [eq.power()],
+                                   keep_symbolic=self._wants_native())
         self._power_at = n + (n + m) ** 2 + n + m
         self._lazy = {}
         self._k = n + m
-        self._unrolled = _unrolled_solve(K, n, m, self._core.size, self._core.backend)
+        solve = _unrolled_exprs(K, n, m, self._core.size) if self._core.backend in ("llvm", "lambda") else None
+        self._unrolled = None
+        if solve is not None:
+            f_ = se.Lambdify(solve[0], solve[1], backend=self._core.backend, cse=True, real=True)
+            self._unrolled = _Unrolled(f_, len(solve[1]))
+        self._native = None          # backend c: the whole rhs as one C function (numeric/native.py)
+        if self._wants_native() and solve is not None:
+            from .native import build_native
+            self._native = build_native(*self._core.symbolic, *solve, n, SINGULAR_RTOL)
+            self._core.symbolic = None
         self._new_buffers()
-        self.counters = {"rhs": 0, "jacobian": 0}
 
     def _new_buffers(self):
         n = self.n
@@ -178,6 +191,12 @@ class NumericProblem:
             self._core_call = self._core._f.unsafe_real
         self._unrolled_call = self._unrolled._f.unsafe_real if self._unrolled is not None else None
         self._unrolled_size = self._unrolled.size if self._unrolled is not None else 0
+        if self._native is not None:     # rhs is then the C function itself; it calls _rhs off its fast path
+            self.rhs = self._native.bind(self._buf, self._out, self._rhs)
+
+    def _wants_native(self):
+        from .backend import default_backend
+        return (self.backend or default_backend()) == "c"
 
     def with_parameters(self, values: dict) -> "NumericProblem":
         """The same compiled problem at other values of its runtime parameters (a light copy: the
@@ -190,7 +209,6 @@ class NumericProblem:
         other.__dict__.update(self.__dict__)
         other.parameters = {**self.parameters, **{k: float(v) for k, v in values.items()}}
         other._pvals = np.array([float(other.parameters[r]) for r in self.runtime], dtype=float)
-        other.counters = {"rhs": 0, "jacobian": 0}
         other._new_buffers()
         return other
 
@@ -212,8 +230,9 @@ class NumericProblem:
         # no compiled code at all
         state = dict(self.__dict__)
         state["equations"] = None
-        for bound in ("_core_call", "_unrolled_call", "_x_in"):     # rebuilt by __setstate__
+        for bound in ("_core_call", "_unrolled_call", "_x_in", "rhs"):     # rebuilt by __setstate__
             state.pop(bound, None)
+        state["_native"] = None      # a built C module stays in its process: the LLVM path elsewhere
         return state
 
     def __setstate__(self, state):
@@ -238,9 +257,9 @@ class NumericProblem:
                              f"parameter with a value: {names}")
         return e
 
-    def _compile(self, exprs, extra_args=()):
+    def _compile(self, exprs, extra_args=(), keep_symbolic=False):
         args = self._args + tuple(extra_args)
-        return compile_vector(args, [self._numeric(e, extra_args) for e in exprs], self.backend)
+        return compile_vector(args, [self._numeric(e, extra_args) for e in exprs], self.backend, keep_symbolic)
 
     def _get(self, key, build):
         f = self._lazy.get(key)
@@ -302,8 +321,11 @@ class NumericProblem:
         return qdot, K, z if z is not None else self._solve(K, r, t, x)
 
     def rhs(self, t, x) -> np.ndarray:
-        """(q', u') at one state, the multipliers eliminated."""
-        self.counters["rhs"] += 1
+        """(q', u') at one state, the multipliers eliminated (with backend c, the C function itself
+        replaces this method on the instance; it calls :meth:`_rhs` for anything off its fast path)."""
+        return self._rhs(t, x)
+
+    def _rhs(self, t, x) -> np.ndarray:
         self._buf[0] = t
         try:
             self._x_in[:] = x
@@ -352,7 +374,6 @@ class NumericProblem:
         N, n = X.shape[0], self.n
         if X.shape[1] != 2 * n:
             self._point(0.0, X)                     # raises the message that names the state
-        self.counters["rhs"] += N
         # the points built in place (np.broadcast_to and concatenate cost more than the native calls)
         pts = np.empty((N, 1 + 2 * n + len(self.runtime)))
         pts[:, 0] = t
@@ -464,7 +485,6 @@ class NumericProblem:
     def jacobian(self, t, x) -> np.ndarray:
         """d rhs / d x (2n x 2n), exact: compiled derivatives of M, f, A, c and qdot combined by
         the implicit-function rule for the saddle-point system."""
-        self.counters["jacobian"] += 1
         n, m = self.n, self.m
         f = self._get("jacobian", self._jacobian_parts)
         point = self._point(t, x)
@@ -503,5 +523,6 @@ class NumericProblem:
         return lambda t, x: f(point(t, x))
 
     def __repr__(self):
+        backend = "c" if self._native is not None else self._core.backend
         return (f"NumericProblem({self.system}, {self.formulation}, n={self.n}, m={self.m}, "
-                f"backend={self._core.backend})")
+                f"backend={backend})")
