@@ -4,6 +4,7 @@ traceback (``--debug`` shows one)."""
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 import click
@@ -70,6 +71,28 @@ def time_limit_option(f):
 @click.option("--debug", is_flag=True, help="Show the traceback of an internal error (exit 3).")
 def main(debug):
     """Derive, integrate and check constrained mechanical systems from YAML files."""
+    _check_backend_variable()
+
+
+BACKENDS = ("llvm", "lambda", "numpy", "c")
+
+
+def _check_backend_variable():
+    """NHSTUDY_BACKEND names a backend this machine has, or the command stops here (exit 2)."""
+    name = os.environ.get("NHSTUDY_BACKEND")
+    if not name:
+        return
+    if name not in BACKENDS:
+        click.echo(f"error: NHSTUDY_BACKEND={name!r}: unknown backend; expected one of {', '.join(BACKENDS)} "
+                   f"(or unset it for the default)", err=True)
+        sys.exit(EXIT_INPUT)
+    if name == "c":
+        from .numeric.native import native_unavailable
+        why = native_unavailable()
+        if why:
+            click.echo(f"error: NHSTUDY_BACKEND=c: the c backend is not available here: {why}; "
+                       f"unset NHSTUDY_BACKEND for the default backend", err=True)
+            sys.exit(EXIT_INPUT)
 
 
 @main.command()

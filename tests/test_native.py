@@ -116,3 +116,12 @@ def test_the_backend_is_refused_with_what_to_install(monkeypatch, equations):
     monkeypatch.setenv("NHSTUDY_BACKEND", "c")
     with pytest.raises(ValueError, match=r"NHSTUDY_BACKEND='c'.*was not found"):
         default_backend()
+
+
+def test_the_command_line_refuses_a_backend_it_cannot_use(monkeypatch):
+    from click.testing import CliRunner
+    from nhstudy.cli import main
+    for env, expected in (({"NHSTUDY_BACKEND": "fortran"}, "unknown backend; expected one of llvm, lambda, numpy, c"),
+                          ({"NHSTUDY_BACKEND": "c", "CC": "/nonexistent/cc"}, "CC='/nonexistent/cc' was not found")):
+        result = CliRunner().invoke(main, ["validate", "knife_edge"], env=env)
+        assert result.exit_code == 2 and expected in result.output, result.output
