@@ -23,6 +23,7 @@ import nlink  # noqa: E402
 
 import nhstudy  # noqa: E402
 from nhstudy.numeric import available_backends  # noqa: E402
+from nhstudy.numeric.native import native_unavailable  # noqa: E402
 
 
 def best_us(f):
@@ -44,7 +45,7 @@ def main():
     for name, path in cases:
         eq = nhstudy.derive(nhstudy.load_system(path), ["lagrange_dalembert"]).primary
         ref = None
-        for backend in available_backends():
+        for backend in available_backends() + (("c",) if native_unavailable() is None else ()):
             t0 = time.perf_counter()
             p = nhstudy.compile(eq, backend=backend)
             t_c = time.perf_counter() - t0

@@ -50,7 +50,7 @@ sys.path.insert(0, str(ROOT))
 
 os.environ["NHSTUDY_NO_CACHE"] = "1"     # inherited by the spawned processes: nothing from the disk cache
 
-SYSTEMS = ("rattleback", "chaplygin_ball", "whipple_bicycle")
+SYSTEMS = ("rolling_coin_bodies", "rattleback", "chaplygin_ball", "whipple_bicycle")
 
 # KanesMethod's choices per system: dependent speeds (their block of the velocity constraints must be
 # invertible: the translational rates, plus for the bicycle the yaw, pitch and front-wheel rates, the
@@ -65,6 +65,7 @@ SYSTEMS = ("rattleback", "chaplygin_ball", "whipple_bicycle")
 # by zero at every state (NaN). Rear rows, the height's rate (for the pitch rate), then the front rows
 # gives pivots that are nonzero in general.
 CHOICES = {
+    "rolling_coin_bodies": dict(dependent_speeds=("x", "y"), dependent_coordinates=(), rows=None),
     "rattleback": dict(dependent_speeds=("x", "y"), dependent_coordinates=(), rows=None),
     "chaplygin_ball": dict(dependent_speeds=("x", "y"), dependent_coordinates=(), rows=None),
     "whipple_bicycle": dict(dependent_speeds=("x", "y", "pitch", "yaw", "front"),
@@ -75,12 +76,14 @@ CHOICES = {
 
 # ranges of the random states: coordinate -> (low, high); unlisted coordinates U(-1, 1)
 Q_RANGES = {
+    "rolling_coin_bodies": {"x": (-1, 1), "y": (-1, 1), "theta": (-1, 1), "psi": (-3, 3), "phi": (-3, 3)},
     "rattleback": {"x": (-1, 1), "y": (-1, 1), "gamma": (-3, 3), "alpha": (-0.4, 0.4), "beta": (-0.4, 0.4)},
     "chaplygin_ball": {"x": (-1, 1), "y": (-1, 1), "psi": (-3, 3), "theta": (-1, 1), "phi": (-3, 3)},
     "whipple_bicycle": {"x": (-1, 1), "y": (-1, 1), "yaw": (-3, 3), "roll": (-0.4, 0.4), "steer": (-0.4, 0.4),
                         "rear": (-3, 3), "front": (-3, 3)},
 }
 U_RANGES = {
+    "rolling_coin_bodies": {"theta": (-1, 1), "psi": (-2, 2), "phi": (-5, 5)},
     "rattleback": {"gamma": (-3, 3), "alpha": (-2, 2), "beta": (-2, 2)},
     "chaplygin_ball": {"psi": (-2, 2), "theta": (-2, 2), "phi": (-2, 2)},
     "whipple_bicycle": {"roll": (-1, 1), "steer": (-1, 1), "rear": (-15, 15)},
@@ -225,6 +228,13 @@ def nhstudy_side(name, states, result):
         q, u = states[0]
         x = np.array([q[c] for c in coords] + [u[c] for c in coords])
         row.update(rhs=rhs, us=rhs_microseconds(lambda: problem.rhs(0.0, x)), state_names=names)
+        from nhstudy.numeric.native import native_unavailable
+        if native_unavailable() is None:          # the same equations with backend c
+            t4 = time.perf_counter()
+            native = nhstudy.compile(eqs, backend="c")
+            row.update(c_build=time.perf_counter() - t4, us_c=rhs_microseconds(lambda: native.rhs(0.0, x)))
+            row["rhs_c"] = [dict(zip(names, native.rhs(0.0, np.array([q[c] for c in coords] + [u[c] for c in coords]))
+                                     .tolist())) for q, u in states]
         result.put(row)
     except Exception:
         result.put(dict(error=traceback.format_exc()))
@@ -359,9 +369,43 @@ def kane_side(name, states, timeout, result):
         uv = np.array([u[c] for c in u_names])
         row.update(rhs=out, us=rhs_microseconds(lambda: rhs(qv, uv)), ops_mm=int(sp.count_ops(MM)),
                    ops_f=int(sp.count_ops(F)))
+        row.update(pydy_cython(MMn, Fn, q_args, u_args, qv, uv, timeout, rhs))
         result.put(row)
     except Exception:
         result.put(dict(error=traceback.format_exc()))
+
+
+def pydy_cython(MMn, Fn, q_args, u_args, qv, uv, timeout, rhs):
+    """PyDy's cython generator on the same full mass matrix and forcing (x = (q, u), M_full x' =
+    F_full): its build time and rhs microseconds, checked against the lambdified rhs; {} if the
+    cython backend cannot be built here, a timeout row if the build takes longer than timeout."""
+    import tempfile
+    try:
+        from pydy.codegen.ode_function_generators import generate_ode_function
+    except ImportError:
+        return {}
+    cwd = os.getcwd()
+    os.chdir(tempfile.mkdtemp(prefix="nhstudy-pydy-"))     # PyDy writes its sources in the working directory
+    signal.alarm(int(timeout))
+    try:
+        t0 = time.perf_counter()
+        # one constant that appears nowhere: without constants PyDy passes a list where its cython
+        # function wants an array
+        import sympy as sp
+        f = generate_ode_function(Fn, q_args, u_args, [sp.Symbol("_unused")], mass_matrix=MMn, generator="cython",
+                                  constants_arg_type="array", specifieds_arg_type="array")
+        build = time.perf_counter() - t0
+    except _Timeout:
+        return dict(cy_timeout=timeout)
+    except Exception as exc:           # no compiler or Cython: said in the table, not hidden
+        return dict(cy_error=f"{type(exc).__name__}: {exc}"[:300])
+    finally:
+        signal.alarm(0)
+        os.chdir(cwd)
+    x = np.concatenate((qv, uv))
+    p = np.zeros(1)
+    err = float(np.abs(f(x, 0.0, p) - rhs(qv, uv)).max() / max(1.0, np.abs(rhs(qv, uv)).max()))
+    return dict(cy_build=build, us_cy=rhs_microseconds(lambda: f(x, 0.0, p)), cy_err=err)
 
 
 def run_child(target, args, timeout):
@@ -424,6 +468,12 @@ def main(argv=None):
             row["err"] = compare(ours["rhs"], kane["rhs"], coords)
             if not row["err"] <= 1e-8:
                 failed.append(f"{name}: nhstudy and KanesMethod accelerations differ by {row['err']:.2e} > 1e-8")
+        if "rhs_c" in ours and "rhs" in ours:
+            row["err_c"] = compare(ours["rhs"], ours["rhs_c"], coords)
+            if not row["err_c"] <= 1e-12:
+                failed.append(f"{name}: the c and llvm right-hand sides differ by {row['err_c']:.2e} > 1e-12")
+        if "cy_err" in kane and not kane["cy_err"] <= 1e-8:
+            failed.append(f"{name}: PyDy-cython and the lambdified KanesMethod differ by {kane['cy_err']:.2e}")
         if "timeout" in kane:
             print(f"note: {name}: KanesMethod stopped after {kane['timeout']:.0f} s; no agreement check",
                   file=sys.stderr)
@@ -571,6 +621,34 @@ def render(rows, args) -> str:
             notes.append(f"- {r['name']}: the KanesMethod side raised: `{k['error'].strip().splitlines()[-1]}`")
         if "timeout" in k:
             notes.append(f"- {r['name']}: KanesMethod + lambdify stopped after {k['timeout']:.0f} s.")
+    lines += [
+        "",
+        "## The right-hand side against PyDy-Cython",
+        "",
+        "PyDy's `generate_ode_function(..., generator='cython')` on the same `mass_matrix_full` and",
+        "`forcing_full` (parameter values substituted; its build includes the C compile). nhstudy llvm is",
+        "the default backend; nhstudy c the same equations with backend c (core and unrolled solve as one",
+        "C function; its build a whole compile with backend c, llvm vectors included). One evaluation",
+        "of (q', u'), best of 5.",
+        "c = llvm: max relative difference of the two nhstudy right-hand sides over the states above.",
+        "",
+        "| system | nhstudy llvm rhs [us] | nhstudy c build [s] | nhstudy c rhs [us] | PyDy-Cython build [s] "
+        "| PyDy-Cython rhs [us] | llvm / Cython | c / Cython | c = llvm |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        o, k = r["ours"], r["kane"]
+        us_o, us_c, us_cy = o.get("us"), o.get("us_c"), k.get("us_cy")
+        cy_build = (_s(k, "cy_build") if "cy_build" in k else
+                    f"> {k['cy_timeout']:.0f}" if "cy_timeout" in k else "fails" if "cy_error" in k else "—")
+        lines.append(
+            f"| {r['name']} | {us_o:.1f} | {_s(o, 'c_build')} | {_s(o, 'us_c')} | {cy_build} | "
+            f"{_s(k, 'us_cy', '{:.1f}')} | {f'{us_o / us_cy:.2f}' if us_o and us_cy else '—'} | "
+            f"{f'{us_c / us_cy:.2f}' if us_c and us_cy else '—'} | "
+            f"{_s(r, 'err_c', '{:.1e}')} |"
+            if us_o else f"| {r['name']} | — | — | — | — | — | — | — | — |")
+        if "cy_error" in k:
+            notes.append(f"- {r['name']}: PyDy-Cython could not be built: `{k['cy_error']}`")
     if notes:
         lines += ["", "Failures and timeouts:", ""] + notes
     trees = ", ".join(f"{r['name']} {r['kane']['tree']:.2f} s" for r in rows if "tree" in r["kane"])

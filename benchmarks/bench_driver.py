@@ -46,7 +46,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n = args.n
     workdir = tempfile.mkdtemp(prefix="nhstudy-bench-")
-    problem, _, _ = nhstudy_side(n, workdir)
+    problem, native, _, _, _ = nhstudy_side(n, workdir)      # native: backend c, or None
     k = kane_side(n, True, workdir)
     values = nlink.parameter_values(n)
     p = np.array([values[name] for name in k["names"]])
@@ -63,19 +63,24 @@ def main(argv=None):
         # keeps its stages, so without one its error estimate is wrong (12x the steps, another path)
         return np.array(k["f_cy"](x, t, p))
 
-    ours_s, peer_s, res, sol = [], [], None, None
+    ours_s, c_s, peer_s, res, res_c, sol = [], [], [], None, None, None
     for _ in range(args.repeat):          # interleaved, so a busy moment costs both sides alike
         t0 = time.perf_counter()
         res = integrate(problem, spec, x0)
         ours_s.append(time.perf_counter() - t0)
+        if native is not None:
+            t0 = time.perf_counter()
+            res_c = integrate(native, spec, x0)
+            c_s.append(time.perf_counter() - t0)
         calls[0] = 0
         t0 = time.perf_counter()
         sol = solve_ivp(f, (0.0, 10.0), x0, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=t_eval)
         peer_s.append(time.perf_counter() - t0)
-    if res.status != "ok" or not sol.success:
+    if res.status != "ok" or not sol.success or (res_c is not None and res_c.status != "ok"):
         print(f"FAIL: a run failed: nhstudy {res.status} {res.message}; solve_ivp {sol.message}", file=sys.stderr)
         return 1
     diff = float(np.abs(res.X - sol.y.T).max())
+    diff_c = float(np.abs(res_c.X - sol.y.T).max()) if res_c is not None else None
     ours, peer = min(ours_s), min(peer_s)
     text = "\n".join([
         "# The simulation driver: nhstudy vs solve_ivp on PyDy-Cython",
@@ -89,9 +94,13 @@ def main(argv=None):
         "|---|---|---|---|",
         f"| nhstudy `integrate` (drift at every step, energy-work integral) | {ours:.3f} | {ours / peer:.2f} | "
         f"{res.nfev} |",
+    ] + ([f"| the same with backend c (the rhs one C function) | {min(c_s):.3f} | {min(c_s) / peer:.2f} | "
+          f"{res_c.nfev} |"] if res_c is not None else []) + [
         f"| `solve_ivp` on PyDy-Cython's rhs (the peer) | {peer:.3f} | 1.00 | {calls[0]} |",
         "",
-        f"Largest difference of the sampled states: {diff:.1e}. Target of issue 11: at most 1.0x the peer.",
+        f"Largest difference of the sampled states from the peer's: {diff:.1e}"
+        + (f" (backend c: {diff_c:.1e})" if diff_c is not None else "") +
+        ". Target of issue 11: at most 1.0x the peer.",
         "",
     ])
     Path(args.out).write_text(text)

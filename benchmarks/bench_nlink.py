@@ -50,7 +50,16 @@ def nhstudy_side(n, workdir):
     t1 = time.perf_counter()
     problem = nhstudy.compile(eqs)
     t2 = time.perf_counter()
-    return problem, t1 - t0, t2 - t1
+    native = None
+    if c_backend():
+        native = nhstudy.compile(eqs, backend="c")
+    t3 = time.perf_counter()
+    return problem, native, t1 - t0, t2 - t1, t3 - t2
+
+
+def c_backend() -> bool:
+    from nhstudy.numeric.native import native_unavailable
+    return native_unavailable() is None
 
 
 def kane_side(n, cython: bool, workdir):
@@ -89,7 +98,7 @@ def main(argv=None):
     rows, worst = [], 0.0
     workdir = tempfile.mkdtemp(prefix="nhstudy-bench-")
     for n in args.n:
-        problem, t_derive, t_compile = nhstudy_side(n, workdir)
+        problem, native, t_derive, t_compile, t_c = nhstudy_side(n, workdir)
         k = kane_side(n, not args.no_cython, workdir)
         values = nlink.parameter_values(n)
         p = np.array([values[name] for name in k["names"]])
@@ -100,22 +109,26 @@ def main(argv=None):
             t = float(rng.uniform(0, 1))
             ours = problem.rhs(t, x)
             scale = max(1.0, np.abs(ours).max())
-            for f in (k["f_lam"], k["f_cy"]):
-                if f is not None:
-                    err = max(err, np.abs(ours - f(x, t, p)).max() / scale)
+            theirs = [f(x, t, p) for f in (k["f_lam"], k["f_cy"]) if f is not None]
+            if native is not None:
+                theirs.append(native.rhs(t, x))
+            for other in theirs:
+                err = max(err, np.abs(ours - other).max() / scale)
         worst = max(worst, err)
         x = rng.uniform(-1.5, 1.5, 2 * (n + 1))
         us_ours = rhs_microseconds(lambda: problem.rhs(0.0, x))
         us_lam = rhs_microseconds(lambda: k["f_lam"](x, 0.0, p))
         us_cy = rhs_microseconds(lambda: k["f_cy"](x, 0.0, p)) if k["f_cy"] is not None else float("nan")
-        row = dict(n=n, ours_dc=t_derive + t_compile, ours_d=t_derive, ours_c=t_compile,
+        us_c = rhs_microseconds(lambda: native.rhs(0.0, x)) if native is not None else float("nan")
+        row = dict(n=n, ours_dc=t_derive + t_compile, ours_d=t_derive, ours_c=t_compile, c_build=t_c, us_c=us_c,
                    kane=k["kane"], kane_lam=k["kane"] + k["lam"], kane_cy=k["kane"] + k["cy"],
                    us_ours=us_ours, us_lam=us_lam, us_cy=us_cy, err=err, backend=problem._core.backend)
         rows.append(row)
         print(f"n={n:2d}  derive+compile: nhstudy {row['ours_dc']:6.2f} s (derive {t_derive:.2f} + compile "
               f"{t_compile:.2f})  KanesMethod+lambdify {row['kane_lam']:6.2f} s  KanesMethod+cython "
               f"{row['kane_cy']:6.2f} s  | rhs: nhstudy {us_ours:7.1f} us  pydy-lambdify {us_lam:7.1f} us  "
-              f"pydy-cython {us_cy:7.1f} us  | max rel. difference {err:.1e}", flush=True)
+              f"pydy-cython {us_cy:7.1f} us  nhstudy c {us_c:6.2f} us (build {t_c:.2f} s) "
+              f"| max rel. difference {err:.1e}", flush=True)
     text = render(rows, args)
     Path(args.out).write_text(text)
     print(text)
@@ -140,21 +153,28 @@ def render(rows, args) -> str:
         "KanesMethod = build the sympy.physics.mechanics model + kanes_equations, then PyDy's",
         "generate_ode_function (lambdify, or cython including the C build). rhs: one evaluation of the",
         "state derivative, best of 5. Ratios are nhstudy / peer (below 1: nhstudy faster).",
+        "nhstudy c: the same equations compiled with backend c (core and unrolled solve as one C",
+        "function, numeric/native.py); its build is a whole compile with backend c (the llvm vectors the",
+        "problem also keeps, plus the C code and gcc).",
         "",
         "| n | nhstudy derive+compile [s] | Kane+lambdify [s] | ratio | Kane+cython [s] | nhstudy rhs [us] "
-        "| PyDy lambdify rhs [us] | ratio | PyDy cython rhs [us] | ratio | max rel. diff |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| PyDy lambdify rhs [us] | ratio | PyDy cython rhs [us] | ratio | nhstudy c build [s] "
+        "| nhstudy c rhs [us] | ratio to cython | max rel. diff |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r['n']} | {r['ours_dc']:.2f} | {r['kane_lam']:.2f} | {r['ours_dc'] / r['kane_lam']:.2f} | "
             f"{r['kane_cy']:.2f} | {r['us_ours']:.1f} | {r['us_lam']:.1f} | {r['us_ours'] / r['us_lam']:.2f} | "
-            f"{r['us_cy']:.1f} | {r['us_ours'] / r['us_cy']:.2f} | {r['err']:.1e} |")
+            f"{r['us_cy']:.1f} | {r['us_ours'] / r['us_cy']:.2f} | {r['c_build']:.2f} | {r['us_c']:.2f} | "
+            f"{r['us_c'] / r['us_cy']:.2f} | {r['err']:.1e} |")
     last = rows[-1]
     lines += [
         "",
         f"Targets at n = {last['n']}: rhs no slower than 2x PyDy-cython (measured "
-        f"{last['us_ours'] / last['us_cy']:.2f}x); derive+compile no slower than 3x KanesMethod+lambdify "
+        f"{last['us_ours'] / last['us_cy']:.2f}x with llvm, {last['us_c'] / last['us_cy']:.2f}x with c); "
+        f"at most 0.25x PyDy-cython with c at every n (worst {max(r['us_c'] / r['us_cy'] for r in rows):.2f}x); "
+        f"derive+compile no slower than 3x KanesMethod+lambdify "
         f"(measured {last['ours_dc'] / last['kane_lam']:.2f}x).",
         "",
     ]
