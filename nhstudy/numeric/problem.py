@@ -191,8 +191,8 @@ class NumericProblem:
             self._core_call = self._core._f.unsafe_real
         self._unrolled_call = self._unrolled._f.unsafe_real if self._unrolled is not None else None
         self._unrolled_size = self._unrolled.size if self._unrolled is not None else 0
-        if self._native is not None:     # rhs is then the C function itself; it calls _rhs off its fast path
-            self.rhs = self._native.bind(self._buf, self._out, self._rhs)
+        if self._native is not None:     # rhs is then the C function itself; off its fast path it calls
+            self.rhs = self._native.bind(self._buf, self._out, NumericProblem.rhs.__get__(self))   # this class's
 
     def _wants_native(self):
         from .backend import default_backend
@@ -322,10 +322,7 @@ class NumericProblem:
 
     def rhs(self, t, x) -> np.ndarray:
         """(q', u') at one state, the multipliers eliminated (with backend c, the C function itself
-        replaces this method on the instance; it calls :meth:`_rhs` for anything off its fast path)."""
-        return self._rhs(t, x)
-
-    def _rhs(self, t, x) -> np.ndarray:
+        replaces this method on the instance, and calls this one for anything off its fast path)."""
         self._buf[0] = t
         try:
             self._x_in[:] = x
