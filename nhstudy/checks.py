@@ -18,10 +18,10 @@ from __future__ import annotations
 import numpy as np
 
 from .numeric import SingularSystemError
-from .simulate.system import energy_balance_terms, project_state
+from .simulate.system import energy_balance_terms
 
 __all__ = ["energy_series", "energy_drift", "constraint_series", "constraint_drift", "explicit_time", "balance_note",
-           "formulation_agreement", "random_admissible_states", "check_record", "multipliers_along", "energy_growth"]
+           "formulation_agreement", "check_record", "multipliers_along", "energy_growth"]
 
 
 def explicit_time(equations):
@@ -91,28 +91,6 @@ def constraint_drift(problem, result):
     if sv is not None and vel.size:
         v = float(np.max([v, sv]))
     return {"position": p, "velocity": v, "max": float(np.max([p, v]))}, pos, vel
-
-
-def random_admissible_states(problem, x_ref, count, seed, spread=0.1, t=0.0):
-    """States near x_ref: q perturbed (then put back on the kept holonomic constraints), u random
-    and then projected onto the constraint distribution A u + b = 0."""
-    rng = np.random.default_rng(seed)
-    n = problem.n
-    out = []
-    tries = 0
-    while len(out) < count and tries < 20 * count:
-        tries += 1
-        x = np.array(x_ref, dtype=float)
-        x[:n] += spread * rng.standard_normal(n) * np.maximum(1.0, np.abs(x[:n]))
-        x[n:] = rng.standard_normal(n) * max(1.0, float(np.max(np.abs(x_ref[n:])) if n else 1.0))
-        try:
-            x = project_state(problem, t, x)
-            problem.rhs(t, x)
-        except (SingularSystemError, np.linalg.LinAlgError, ValueError):
-            continue
-        if np.all(np.isfinite(x)):
-            out.append(x)
-    return out
 
 
 def formulation_agreement(problems: dict, states, t=0.0):

@@ -258,7 +258,8 @@ def _agreement_reference(ctx):
 
 
 def _agreement(ctx, x_ref):
-    from .checks import formulation_agreement, random_admissible_states
+    from .checks import formulation_agreement
+    from .simulate import random_admissible_states
     from .derive import NotApplicable, is_numeric
     from .numeric.bracket import numeric_bracket
     der = ctx.derivation
@@ -287,7 +288,7 @@ def _agreement(ctx, x_ref):
         if "lagrange_dalembert" in out:
             out["lagrange_dalembert"]["max_disagreement"] = 0.0
         return out, None
-    states = random_admissible_states(ctx.problem, x_ref, 8, ctx.seed)
+    states = [x for _, x in random_admissible_states(ctx.problem, 8, ctx.seed, around=x_ref)]
     dis = formulation_agreement(problems, states)
     for name, v in dis.items():
         out[name]["max_disagreement"] = v

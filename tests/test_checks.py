@@ -7,10 +7,9 @@ import numpy as np
 import pytest
 
 from nhstudy import derive, load_system
-from nhstudy.checks import balance_note, check_record, energy_drift, explicit_time, formulation_agreement, \
-    random_admissible_states
+from nhstudy.checks import balance_note, check_record, energy_drift, explicit_time, formulation_agreement
 from nhstudy.numeric import compile as compile_eq
-from nhstudy.simulate import initial_state, integrate
+from nhstudy.simulate import initial_state, integrate, random_admissible_states
 from nhstudy.solutions import symbolic_residual
 from nhstudy.expr import parse
 from nhstudy.study import SimulationSpec, SolutionSpec
@@ -104,7 +103,7 @@ def test_formulations_agree_and_a_different_field_is_caught(knife_derivation):
     problems = {k: compile_eq(e, values) for k, e in der.equations.items()}
     ref = problems["lagrange_dalembert"]
     x_ref = np.array([0.0, 0.0, 0.3, 1.0, math.tan(0.3), 1.0])
-    states = random_admissible_states(ref, x_ref, 6, seed=7)
+    states = [x for _, x in random_admissible_states(ref, 6, seed=7, around=x_ref)]
     assert len(states) == 6
     for x in states:
         assert abs(ref.velocity_residuals(0.0, x)[0]) < 1e-13      # admissible

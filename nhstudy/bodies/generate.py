@@ -156,7 +156,6 @@ def _tangents(normal):
 
 def _contact(tree, c, bodies, chk, hol, nonhol, notes):
     body = bodies[c.body]
-    N = tree.N
     r_G = tree.position(body.mass_center)
     if c.shape is None:
         r_c = tree.position(c.point)

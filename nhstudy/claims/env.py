@@ -10,7 +10,7 @@ import sympy as sp
 
 from ..derive.common import elimination_subs, tidy
 from ..expr import TIME, sym
-from ..simulate.system import holonomic_rows
+from ..simulate.system import random_admissible_states
 from .spec import Names
 
 __all__ = ["Env", "NUMERIC_SAMPLES", "DEFAULT_RTOL", "unreduced"]
@@ -127,43 +127,8 @@ class Env:
         key = ("states", count)
         if key in self._cache:
             return self._cache[key]
-        prob = self.problem
-        rng = np.random.default_rng(self.seed)
-        n = prob.n
-        hol_rows = holonomic_rows(prob)
-        out, tries = [], 0
-        while len(out) < count and tries < 50 * count:
-            tries += 1
-            t = float(rng.uniform(0.0, 1.0))
-            q = rng.uniform(0.4, 1.4, n)
-            u = rng.uniform(-1.0, 1.0, n)
-            try:
-                with np.errstate(all="ignore"):
-                    x = np.concatenate((q, u))
-                    for _ in range(20):
-                        if not hol_rows:
-                            break
-                        phi = np.asarray(prob.position_residuals(t, x), dtype=float)
-                        if np.max(np.abs(phi), initial=0.0) < 1e-13:
-                            break
-                        A = prob.constraint_matrix(t, x)[hol_rows]
-                        x[:n] -= np.linalg.lstsq(A, phi, rcond=None)[0]
-                    if prob.m:
-                        A = prob.constraint_matrix(t, x)
-                        r = np.asarray(prob.velocity_residuals(t, x), dtype=float)
-                        x[n:] -= np.linalg.lstsq(A, r, rcond=None)[0]
-                    y = prob.rhs(t, x)
-                    M = prob.mass_matrix(t, x)
-                    if prob.m:
-                        A = prob.constraint_matrix(t, x)
-                        M = np.block([[M, A.T], [A, np.zeros((prob.m, prob.m))]])
-                    cond = np.linalg.cond(M)
-                # well-conditioned states only, so roundoff cannot pass for a difference
-                if np.all(np.isfinite(y)) and np.all(np.isfinite(x)) and cond < MAX_CONDITION \
-                        and np.max(np.abs(y)) < 1e4:
-                    out.append((t, x.copy()))
-            except (ArithmeticError, ValueError, np.linalg.LinAlgError):
-                continue
+        out = random_admissible_states(self.problem, count, self.seed, random_time=True,
+                                       max_condition=MAX_CONDITION)
         self._cache[key] = out
         return out
 

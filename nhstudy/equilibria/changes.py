@@ -119,7 +119,7 @@ def _locate(E, spec, pa, pb, ra, rb, state_of):
         if not min(va, vb) < v < max(va, vb):
             v = 0.5 * (va + vb)
         near = 0 if abs(v - va) <= abs(v - vb) else 1
-        vn, zn, lam_n = ends[near][0], ends[near][1], ends[near][2]
+        zn, lam_n = ends[near][1], ends[near][2]
         zs = za + (zb - za) * (v - va) / (vb - va)
         sol = solve_point(E, zs, v, spec.residual_tol)
         if not sol.ok:

@@ -8,8 +8,8 @@ from .base import SOLVERS, Solver, register_solver, solver_class
 from .driver import SimResult, integrate
 from .initial import initial_problems, initial_state
 from .nhrattle import NHRattle, rattle_applicability
-from .system import SimSystem, domain_functions, project_state
+from .system import SimSystem, domain_functions, project_state, random_admissible_states
 
 __all__ = ["SOLVERS", "Solver", "register_solver", "solver_class", "SimResult",
            "integrate", "initial_state", "initial_problems", "NHRattle", "rattle_applicability", "SimSystem",
-           "project_state", "domain_functions"]
+           "project_state", "random_admissible_states", "domain_functions"]

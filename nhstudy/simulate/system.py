@@ -9,7 +9,8 @@ import sympy as sp
 
 from ..numeric import SingularSystemError
 
-__all__ = ["SimSystem", "project_state", "domain_functions", "holonomic_rows", "energy_balance_terms"]
+__all__ = ["SimSystem", "project_state", "random_admissible_states", "domain_functions", "holonomic_rows",
+           "energy_balance_terms"]
 
 
 def holonomic_rows(problem):
@@ -55,6 +56,48 @@ def project_state(problem, t, x, tol=1e-14, maxiter=30):
     g = problem.velocity_residuals(t, x)
     x[n:] += _min_norm_correction(Minv, A, g)
     return x
+
+
+def random_admissible_states(problem, count, seed, around=None, spread=0.1, t=0.0, random_time=False,
+                             max_condition=None):
+    """``count`` random states (t, x) on the constraints at which the equations can be solved: the
+    one sampler of the formulation agreement and of the numeric claim checks (the model-level
+    sampler of derive.bracket draws states before any equations exist).
+
+    q: near ``around`` (a state: q + spread * N(0, 1) * max(1, |q|), u ~ N(0, 1) times the size of
+    its velocities), or uniform in [0.4, 1.4] (away from the zeros where coordinates are often
+    singular) with u uniform in [-1, 1]; t fixed, or uniform in [0, 1] with ``random_time``. Then
+    projected (:func:`project_state`: q onto the kept holonomic constraints, u onto A u + b = 0).
+    Kept where the state and rhs are finite and, with ``max_condition``, the saddle-point matrix is
+    that well conditioned and |rhs| < 1e4 (so that roundoff cannot pass for a difference)."""
+    rng = np.random.default_rng(seed)
+    n = problem.n
+    out, tries = [], 0
+    while len(out) < count and tries < 50 * count:
+        tries += 1
+        tt = float(rng.uniform(0.0, 1.0)) if random_time else float(t)
+        if around is not None:
+            x = np.array(around, dtype=float)
+            x[:n] += spread * rng.standard_normal(n) * np.maximum(1.0, np.abs(x[:n]))
+            x[n:] = rng.standard_normal(n) * max(1.0, float(np.max(np.abs(x[n:]), initial=0.0)))
+        else:
+            x = np.concatenate((rng.uniform(0.4, 1.4, n), rng.uniform(-1.0, 1.0, n)))
+        try:
+            with np.errstate(all="ignore"):
+                x = project_state(problem, tt, x)
+                y = problem.rhs(tt, x)
+                ok = bool(np.all(np.isfinite(x)) and np.all(np.isfinite(y)))
+                if ok and max_condition is not None:
+                    K = problem.mass_matrix(tt, x)
+                    if problem.m:
+                        A = problem.constraint_matrix(tt, x)
+                        K = np.block([[K, A.T], [A, np.zeros((problem.m, problem.m))]])
+                    ok = np.linalg.cond(K) < max_condition and np.max(np.abs(y)) < 1e4
+        except (SingularSystemError, ArithmeticError, ValueError, np.linalg.LinAlgError):
+            continue
+        if ok:
+            out.append((tt, x))
+    return out
 
 
 def domain_functions(equations):
