@@ -108,6 +108,43 @@ def test_line_breaking_measures_each_term_once(monkeypatch):
     assert len(calls) <= 40 + len(lines)
 
 
+def test_an_inline_formula_wider_than_its_cell_is_broken_into_lines_not_shrunk():
+    # the N-trailer's axle7 row: nine top-level terms; at a 260 px cell each line fits and the lines
+    # hold every term in order, the continuation lines as their own (inline-size) pictures
+    import nhstudy.report.pdf as P
+    terms = [rf"- d \dot{{th}}_{{{i}}} \left(\sin{{\left(th_{{{i}}} \right)}} \sin{{\left(th_{{7}} \right)}} + "
+             rf"\cos{{\left(th_{{{i}}} \right)}} \cos{{\left(th_{{7}} \right)}}\right)" for i in range(1, 7)]
+    latex = " ".join(terms) + r" - \dot{x} \sin{\left(th_{7} \right)} + \dot{y} \cos{\left(th_{7} \right)} = 0"
+    whole = P.formula_layout(latex, False)
+    assert len(whole) == 1 and whole[0][1][1] > 600          # no width given: one line, as before
+    lines = P.formula_layout(latex, False, 260)
+    assert len(lines) >= 6
+    from nhstudy.report.mathml import split_top_level
+    for src, d in lines:                     # a lone term may not fit; two together always would not
+        assert d[1] <= 260 or len(split_top_level(src)) == 1, src
+    assert lines[-1][1][1] <= 260
+    assert " ".join(src for src, _ in lines).replace(" ", "") == latex.replace(" ", "")
+    for src, d in lines:                     # each line drawn at the inline size
+        assert d == P._svg(src, False)
+    html = P.formula_markup(lines, latex, False)
+    assert html.count('class="math line') == len(lines) and html.count(" cont") == len(lines) - 1
+
+
+def test_the_constraints_table_asks_for_its_cell_width_in_the_pdf_only():
+    from nhstudy.report.html import render_html
+    seen = []
+
+    def record(latex, display=False, width=None):
+        seen.append(width)
+        return ""
+    records = sleigh_records()
+    render_html(records, Path("."), math=record, pdf=True)
+    assert 260 in seen
+    seen.clear()
+    render_html(records, Path("."), math=record, pdf=False)
+    assert set(seen) == {None}
+
+
 def test_formulas_drawn_in_parallel_are_the_same_as_one_by_one():
     from nhstudy.report.pdf import draw_all
     items = [(rf"\frac{{a_{i}}}{{b}} + \sin{{x}}", i % 2 == 0) for i in range(20)]

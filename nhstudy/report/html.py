@@ -1,6 +1,7 @@
 """Render the view models into one HTML document with Jinja2 (one thin template set)."""
 from __future__ import annotations
 
+import inspect
 from datetime import datetime
 from pathlib import Path
 from typing import Callable
@@ -18,7 +19,7 @@ from .sections import build_context
 
 __all__ = ["render_html", "environment"]
 
-MathRenderer = Callable[[str, bool], Markup]
+MathRenderer = Callable[..., Markup]      # (latex, display) -> Markup; the PDF's also take width=px
 
 
 def _datetime(value) -> str:
@@ -61,5 +62,11 @@ def render_html(results: dict, out_dir: Path, *, math: MathRenderer = latex_to_m
     env = environment()
     template = env.get_template("report.html.j2")
     css = _css(["report.css", "pdf.css"] if pdf else ["report.css"])
-    return template.render(math=lambda latex, display=False: math(latex, bool(display)),
-                           css=css, pdf=pdf, **context)
+    # a width (px: a table cell's) matters only to the PDF, whose pictures cannot scroll, and only to
+    # a renderer that takes one
+    params = inspect.signature(math).parameters.values()
+    takes_width = pdf and any(p.name == "width" or p.kind is p.VAR_KEYWORD for p in params)
+
+    def typeset(latex, display=False, width=None):
+        return math(latex, bool(display), width=width) if takes_width and width else math(latex, bool(display))
+    return template.render(math=typeset, css=css, pdf=pdf, **context)

@@ -181,23 +181,23 @@ def unstretch(latex: str) -> str:
 TERM_GAP_PX = 2.0
 
 
-def _lines(latex: str) -> list[tuple[str, tuple]] | None:
-    """Break a display formula wider than the line into lines at top-level + and −. The width of a
+def _lines(latex: str, display: bool = True, limit: float = LINE_WIDTH_PX) -> list[tuple[str, tuple]] | None:
+    """Break a formula wider than ``limit`` px into lines at top-level + and −. The width of a
     candidate line is the sum of its terms' widths, each term drawn once (drawing every longer prefix,
     as a line breaker naively would, cost minutes on the disc's report)."""
     terms = {}
 
     def term_width(piece):
         if piece not in terms:
-            d = _svg(piece, True)
+            d = _svg(piece, display)
             terms[piece] = d[1] if d is not None else float("inf")
         return terms[piece]
 
     def width(src):
         return sum(term_width(p) for p in split_top_level(src)) + TERM_GAP_PX * src.count(" + ")
 
-    lines = break_lines(latex, width, LINE_WIDTH_PX)
-    drawn = [(src, _svg(src, True)) for src in lines]
+    lines = break_lines(latex, width, limit)
+    drawn = [(src, _svg(src, display)) for src in lines]
     return None if any(d is None for _, d in drawn) else drawn
 
 
@@ -209,19 +209,22 @@ def _estimated_px(latex: str) -> float:
         return 0.0
 
 
-def formula_layout(latex: str, display: bool = False) -> list[tuple[str, tuple]] | None:
-    """The drawn lines of a formula, [(latex of the line, drawing)], one line unless a display
-    formula is wider than the text (then broken at top-level + and −); None if it cannot be drawn."""
-    if display and _estimated_px(latex) > 1.5 * LINE_WIDTH_PX:
+def formula_layout(latex: str, display: bool = False, width: float | None = None) -> list[tuple[str, tuple]] | None:
+    """The drawn lines of a formula, [(latex of the line, drawing)], one line unless it is wider
+    than ``width`` px (a display formula: the text's width by default; an inline one only where a
+    width is given, as in a table cell) — then broken at top-level + and −; None if it cannot be
+    drawn."""
+    limit = width if width is not None else (LINE_WIDTH_PX if display else None)
+    if display and limit is not None and _estimated_px(latex) > 1.5 * limit:
         # surely too wide: go to the lines at once instead of drawing the whole of it first
-        lines = _lines(latex)
+        lines = _lines(latex, display, limit)
         if lines and len(lines) > 1:
             return lines
     drawn = _svg(latex, display)
     if drawn is None:
         return None
-    if display and drawn[1] > LINE_WIDTH_PX:
-        lines = _lines(latex)
+    if limit is not None and drawn[1] > limit:
+        lines = _lines(latex, display, limit)
         if lines and len(lines) > 1:
             return lines
     return [(latex, drawn)]
@@ -232,23 +235,24 @@ def formula_markup(layout, latex: str, display: bool, layer=None) -> Markup:
     drawn); with ``layer``, placeholders that the layer draws into the PDF."""
     if layout is None:
         return fallback(latex, display)
+    cls = "math display" if display else "math line"
     if len(layout) == 1:
         return Markup(_img(layout[0][1], latex, "math display" if display else "math", layer))
-    parts = [_img(d, src, "math display" + (" cont" if k else ""), layer) for k, (src, d) in enumerate(layout)]
+    parts = [_img(d, src, cls + (" cont" if k else ""), layer) for k, (src, d) in enumerate(layout)]
     return Markup('<span class="multline">' + "".join(parts) + "</span>")
 
 
 @lru_cache(maxsize=4096)
-def latex_to_svg_img(latex: str, display: bool = False) -> Markup:
-    """An ``<img>`` with the formula drawn as SVG (display formulas wider than the text are
-    broken into lines at top-level + and −); the LaTeX source if it cannot be drawn."""
-    return formula_markup(formula_layout(latex, display), latex, display)
+def latex_to_svg_img(latex: str, display: bool = False, width: float | None = None) -> Markup:
+    """An ``<img>`` with the formula drawn as SVG (display formulas wider than the text, and any
+    formula wider than ``width``, are broken into lines at top-level + and −); the LaTeX source if
+    it cannot be drawn."""
+    return formula_markup(formula_layout(latex, display, width), latex, display)
 
 
 def _draw(item):
     """Worker: one formula's layout (plain tuples: they cross processes)."""
-    latex, display = item
-    return formula_layout(latex, display)
+    return formula_layout(*item)
 
 
 # formulas are drawn here, shortest first, for this long before the rest goes to other processes:
@@ -257,13 +261,14 @@ SERIAL_BUDGET_S = 0.3
 
 
 def draw_all(formulas, workers: int | None = None) -> dict:
-    """{(latex, display): layout} (see :func:`formula_layout`) for every formula, drawn in parallel
+    """{(latex, display[, width]): layout} (see :func:`formula_layout`) for every formula, drawn in parallel
     processes (ziamath is pure Python and takes up to a second for a large formula; each formula is
     independent, and drawing the same formula twice gives the same SVG, so the PDF does not depend
     on how the work is split)."""
     import os
     import time
-    items = sorted(set(formulas), key=lambda it: (-len(it[0]), it))     # the longest (slowest) first
+    # the longest (slowest) first; an item is (latex, display) or (latex, display, width)
+    items = sorted(set(formulas), key=lambda it: (-len(it[0]), it[0], it[1], (tuple(it) + (None,))[2] or 0))
     done = {}
     start = time.perf_counter()
     while items and time.perf_counter() - start < SERIAL_BUDGET_S:
@@ -293,24 +298,23 @@ def write_pdf(results: dict, out_dir: Path, path: Path) -> Path:
     from .pdfmath import FormulaLayer, LayerFailed
     wanted = []                              # a first pass only collects the formulas
 
-    def collect(latex, display=False):
-        wanted.append((latex, bool(display)))
+    def collect(latex, display=False, width=None):
+        wanted.append((latex, bool(display), width))
         return Markup("")
     render_html(results, out_dir, math=collect, pdf=True)
     layouts = draw_all(wanted)
     layer = FormulaLayer()
 
-    def place(latex, display=False):
-        key = (latex, bool(display))
+    def markup(latex, display=False, width=None, layer=None):
+        key = (latex, bool(display), width)
         layout = layouts[key] if key in layouts else formula_layout(*key)
         return formula_markup(layout, latex, bool(display), layer)
-    html = render_html(results, out_dir, math=place, pdf=True)
+    html = render_html(results, out_dir, math=lambda *a, **k: markup(*a, **k, layer=layer), pdf=True)
     try:
         return html_to_pdf(html, out_dir, path, finisher=layer.finish)
     except LayerFailed:
         # the formulas as SVG pictures that WeasyPrint draws itself: slower, the same pages
-        html = render_html(results, out_dir, pdf=True, math=lambda latex, display=False: formula_markup(
-            layouts.get((latex, bool(display))) or formula_layout(latex, bool(display)), latex, bool(display)))
+        html = render_html(results, out_dir, pdf=True, math=markup)
         return html_to_pdf(html, out_dir, path)
 
 
