@@ -92,7 +92,7 @@ def _check_numeric(spec, env, assume, f1, f2):
     import sympy as sp
 
     from ..numeric.bracket import numeric_bracket
-    from .compare import decide, evaluate_at, relative
+    from .compare import decide, evaluate_at, sampled_error
     rtol = spec["tol"] if spec["tol"] is not None else DEFAULT_RTOL
     nb = numeric_bracket(env.model)
     value = getattr(nb, spec["type"])
@@ -102,10 +102,7 @@ def _check_numeric(spec, env, assume, f1, f2):
     points = [dict(zip(symbols, (t, *x))) for t, x in states]
     vc = evaluate_at([claimed], symbols, points)[:, 0] if points else np.zeros(0)
     va = np.array([value(f1, f2, t, x) for t, x in states])
-    err = relative(vc, va)
-    good = np.isfinite(err) & (np.abs(vc.imag) < 1e-12)
-    used = int(good.sum())
-    measured = float(err[good].max()) if used else float("nan")
+    good, used, measured = sampled_error(vc, va)
     where = "random admissible states on the constraint distribution (the study's parameter values)"
     verdict, method, detail = decide(None, False, measured, used, rtol, sampled_what=where, tried=False)
     method = "numeric" if used else method

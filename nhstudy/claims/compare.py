@@ -57,6 +57,21 @@ def relative(c, a):
     return np.abs(c - a) / np.maximum(1.0, np.maximum(np.abs(c), np.abs(a)))
 
 
+def sampled_error(vc, va):
+    """(good, used, measured) of claimed against computed values sampled at points (rows; one column
+    per entry, or a single column as a 1-D array): good marks the points where every relative
+    error is finite and both sides are real, measured is the largest error there (NaN if none)."""
+    vc, va = np.asarray(vc, dtype=complex), np.asarray(va, dtype=complex)
+    if vc.size == 0:
+        return np.zeros(len(vc), bool), 0, float("nan")
+    err = relative(vc, va)
+    good = np.isfinite(err) & (np.abs(vc.imag) < 1e-12) & (np.abs(va.imag) < 1e-12)
+    if good.ndim > 1:
+        good = np.all(good, axis=1)
+    used = int(good.sum())
+    return good, used, (float(err[good].max()) if used else float("nan"))
+
+
 def generic_points(symbols, count, rng, fixed=None):
     """Random values for every symbol (positions and parameters in [0.4, 1.4], velocities and
     other names in [-1, 1]) except those in ``fixed`` (symbol -> number)."""
@@ -126,16 +141,13 @@ def compare(claimed, actual, env, *, on_distribution=False, rtol=None, fixed=Non
     symbols = sorted(set().union(*(e.free_symbols for e in cs + acts)) - {sp.Symbol("pi")}, key=lambda s: s.name)
     pts = generic_points(symbols, NUMERIC_SAMPLES, env.rng(len(symbols)), fixed)
     vc, va = evaluate_at(cs, symbols, pts), evaluate_at(acts, symbols, pts)
-    err = relative(vc, va) if len(pts) else np.zeros((0, len(cs)))
-    good = np.all(np.isfinite(err), axis=1) & np.all(np.abs(vc.imag) < 1e-12, axis=1) \
-        & np.all(np.abs(va.imag) < 1e-12, axis=1) if len(pts) else np.zeros(0, bool)
-    used = int(good.sum())
-    measured = float(err[good].max()) if used else float("nan")
+    good, used, measured = sampled_error(vc, va)
     where = "random points" + (" on the constraint distribution" if on_distribution else "") + \
             (" (parameters at random values too)" if not fixed else "")
     verdict, method, detail = decide(diffs, False, measured, used, rtol, sampled_what=where)
     rec.update(verdict=verdict, method=method, measured=measured, detail=detail, tol=rtol)
     if verdict == "refuted":
+        err = relative(vc, va)
         bad = [i for i in range(len(diffs)) if used and float(err[good][:, i].max()) > rtol]
         rec["difference"] = [text(diffs[i]) for i in range(len(diffs))] if len(diffs) > 1 else text(diffs[0])
         rec["wrong_entries"] = bad
