@@ -125,3 +125,16 @@ def test_the_command_line_refuses_a_backend_it_cannot_use(monkeypatch):
                           ({"NHSTUDY_BACKEND": "c", "CC": "/nonexistent/cc"}, "CC='/nonexistent/cc' was not found")):
         result = CliRunner().invoke(main, ["validate", "knife_edge"], env=env)
         assert result.exit_code == 2 and expected in result.output, result.output
+
+
+def test_a_failed_build_falls_back_to_the_llvm_path_and_says_why(monkeypatch, equations):
+    import nhstudy.numeric.native as native
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("the C build of the right-hand side failed (cc): error: out of memory")
+    monkeypatch.setattr(native, "build_native", broken)
+    with pytest.warns(UserWarning, match=r"backend c not used for knife_edge \(lagrange_dalembert\): the C build"):
+        p = compile(equations["knife_edge"], backend="c")
+    assert p._native is None and "out of memory" in p.native_note and "backend=c" not in repr(p)
+    x = np.array([0.1, -0.2, 0.7, 0.4, 0.3, -0.5])
+    np.testing.assert_array_equal(p.rhs(0.0, x), compile(equations["knife_edge"]).rhs(0.0, x))

@@ -173,10 +173,9 @@ class NumericProblem:
             f_ = se.Lambdify(solve[0], solve[1], backend=self._core.backend, cse=True, real=True)
             self._unrolled = _Unrolled(f_, len(solve[1]))
         self._native = None          # backend c: the whole rhs as one C function (numeric/native.py)
-        if self._wants_native() and solve is not None:
-            from .native import build_native
-            self._native = build_native(*self._core.symbolic, *solve, n, SINGULAR_RTOL)
-            self._core.symbolic = None
+        self.native_note = None      # why backend c was asked for and is not used (None otherwise)
+        if self._wants_native():
+            self._build_native(solve)
         self._new_buffers()
 
     def _new_buffers(self):
@@ -193,6 +192,25 @@ class NumericProblem:
         self._unrolled_size = self._unrolled.size if self._unrolled is not None else 0
         if self._native is not None:     # rhs is then the C function itself; off its fast path it calls
             self.rhs = self._native.bind(self._buf, self._out, NumericProblem.rhs.__get__(self))   # this class's
+
+    def _build_native(self, solve):
+        """The C function, or (where it cannot be written or built) the llvm path with a warning
+        that says why: an optional speed-up never stops a run."""
+        import warnings
+        from .native import build_native
+        if solve is None:
+            why = (f"{self.n + self.m} coordinates and constraint rows are more than the unrolled solve "
+                   f"takes ({UNROLLED_MAX})" if self.n + self.m > UNROLLED_MAX else "symengine is missing")
+        else:
+            try:
+                self._native = build_native(*self._core.symbolic, *solve, self.n, SINGULAR_RTOL)
+                why = None
+            except (RuntimeError, ValueError, OSError, ImportError) as exc:
+                why = str(exc)
+        self._core.symbolic = None
+        if why:
+            self.native_note = f"backend c not used for {self.system} ({self.formulation}): {why}"
+            warnings.warn(f"{self.native_note}; the right-hand side is the {self._core.backend} path", stacklevel=3)
 
     def _wants_native(self):
         from .backend import default_backend
