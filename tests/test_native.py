@@ -138,3 +138,26 @@ def test_a_failed_build_falls_back_to_the_llvm_path_and_says_why(monkeypatch, eq
     assert p._native is None and "out of memory" in p.native_note and "backend=c" not in repr(p)
     x = np.array([0.1, -0.2, 0.7, 0.4, 0.3, -0.5])
     np.testing.assert_array_equal(p.rhs(0.0, x), compile(equations["knife_edge"]).rhs(0.0, x))
+
+
+def test_every_other_evaluation_of_a_c_problem_equals_the_llvm_one(equations):
+    # the c problem's core and solve blocks serve rhs_many, the matrices, the multipliers and the
+    # Jacobian; a pickled c problem (a dask worker's) is compiled for llvm and gives the same values
+    ref = compile(equations["rolling_coin"])
+    p = compile(equations["rolling_coin"], backend="c")
+    rng = np.random.default_rng(8)
+    X = rng.uniform(-1, 1, (6, 2 * p.n))
+    np.testing.assert_allclose(p.rhs_many(0.3, X), ref.rhs_many(0.3, X), rtol=1e-12, atol=1e-13)
+    np.testing.assert_allclose(p.rhs_many_and_power(0.3, X)[1], ref.rhs_many_and_power(0.3, X)[1], atol=1e-13)
+    for x in X[:3]:
+        for name in ("mass_matrix", "constraint_matrix", "forcing", "constraint_bias", "multipliers",
+                     "jacobian", "velocity_residuals"):
+            np.testing.assert_allclose(getattr(p, name)(0.3, x), getattr(ref, name)(0.3, x), rtol=1e-12,
+                                       atol=1e-12, err_msg=name)
+    q = pickle.loads(pickle.dumps(p))
+    assert q._native is None and "backend=c" not in repr(q) and "backend=c" in repr(p)
+    np.testing.assert_allclose(q.rhs_many(0.3, X), ref.rhs_many(0.3, X), rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(p.rhs(0.3, X[0]), ref.rhs(0.3, X[0]), rtol=1e-12, atol=1e-13)   # still c
+    assert isinstance(p.rhs, type(compile(equations["knife_edge"], backend="c").rhs))
+    with pytest.raises(ValueError, match="N rows of"):
+        p._core.raw(np.zeros(3), np.zeros(p._core.size))

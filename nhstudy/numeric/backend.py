@@ -17,7 +17,7 @@ import numpy as np
 import sympy as sp
 
 __all__ = ["Compiled", "compile_vector", "available_backends", "default_backend", "to_symengine",
-           "vector_backend", "symengine_vector"]
+           "vector_backend", "symengine_vector", "check_backend"]
 
 try:  # pragma: no cover - depends on the installation
     import symengine as se
@@ -52,7 +52,8 @@ def available_backends() -> tuple:
     return tuple(out)
 
 
-def _check_backend(name: str, origin: str) -> str:
+def check_backend(name: str, origin: str) -> str:
+    """``name`` if this machine has that backend; a ValueError that says what is missing otherwise."""
     if name == "c":
         from .native import native_unavailable
         why = native_unavailable() or (None if se is not None else "symengine is not installed")
@@ -76,7 +77,7 @@ def vector_backend(name: str) -> str:
 def default_backend() -> str:
     wanted = os.environ.get("NHSTUDY_BACKEND")
     if wanted:
-        return _check_backend(wanted, f"NHSTUDY_BACKEND={wanted!r}")
+        return check_backend(wanted, f"NHSTUDY_BACKEND={wanted!r}")
     return available_backends()[0]
 
 
@@ -129,18 +130,15 @@ class Compiled:
     the result is 2-D (one row per point).
     """
 
-    def __init__(self, args, exprs, backend: str | None = None, keep_symbolic: bool = False):
-        self.backend = vector_backend(_check_backend(backend, "compile") if backend else default_backend())
+    def __init__(self, args, exprs, backend: str | None = None):
+        self.backend = vector_backend(check_backend(backend, "compile") if backend else default_backend())
         self.nargs = len(args)
         self.size = len(exprs)
-        self.symbolic = None        # (arguments, expressions) in symengine, where keep_symbolic asks
         if self.size == 0:
             self._f = None
         elif self.backend in ("llvm", "lambda"):
             sargs, sexprs = symengine_vector(args, exprs)
             self._f = se.Lambdify(sargs, sexprs, backend=self.backend, cse=True, real=True)
-            if keep_symbolic:
-                self.symbolic = (sargs, sexprs)
         elif self.backend == "numpy":
             pargs = [sp.Dummy(f"a{i}") for i in range(len(args))]
             by_name = {a.name: d for a, d in zip(args, pargs)}
@@ -151,6 +149,11 @@ class Compiled:
             self._f = sp.lambdify([pargs], [renamed(e) for e in exprs], modules="numpy", cse=True)
         else:
             raise ValueError(f"unknown backend {self.backend!r}; expected one of {', '.join(available_backends())}")
+
+    @property
+    def raw(self):
+        """symengine's ``unsafe_real(values, out)`` (one point, no checks), or None (numpy)."""
+        return self._f.unsafe_real if self._f is not None and self.backend in ("llvm", "lambda") else None
 
     def into(self, values, out):
         """Fast path for one point: ``values`` a contiguous float64 vector of length ``nargs``, ``out``
@@ -174,5 +177,5 @@ class Compiled:
         return out.reshape(values.shape[:-1] + (self.size,))
 
 
-def compile_vector(args, exprs, backend: str | None = None, keep_symbolic: bool = False) -> Compiled:
-    return Compiled(args, list(exprs), backend, keep_symbolic)
+def compile_vector(args, exprs, backend: str | None = None) -> Compiled:
+    return Compiled(args, list(exprs), backend)

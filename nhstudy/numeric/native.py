@@ -30,7 +30,9 @@ import sysconfig
 import tempfile
 from functools import partial
 
-__all__ = ["native_unavailable", "NativeRhs", "build_native"]
+import numpy as np
+
+__all__ = ["native_unavailable", "NativeRhs", "NativeBlock", "build_native"]
 
 
 def _compiler():
@@ -42,7 +44,6 @@ def _compiler():
 
 
 def _includes():
-    import numpy as np
     return [sysconfig.get_paths()["include"], np.get_include()]
 
 
@@ -190,8 +191,52 @@ slow:
     return PyObject_CallFunctionObjArgs(args[2], t, x, NULL);
 }
 
+/* the blocks one by one, at N points (the rows of contiguous float arrays), for everything that is
+   not rhs itself: core_rows(inputs, outputs), solve_rows(core outputs, solutions) */
+static int rows_of(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t nin, Py_ssize_t nout,
+                   double **in, double **res, Py_ssize_t *count) {
+    if (nargs != 2 || !PyArray_Check(args[0]) || !PyArray_Check(args[1])) {
+        PyErr_SetString(PyExc_TypeError, "expected two float arrays (inputs, outputs)");
+        return -1;
+    }
+    PyArrayObject *a = (PyArrayObject *)args[0], *b = (PyArrayObject *)args[1];
+    if (PyArray_TYPE(a) != NPY_DOUBLE || PyArray_TYPE(b) != NPY_DOUBLE || !PyArray_IS_C_CONTIGUOUS(a)
+        || !PyArray_IS_C_CONTIGUOUS(b) || !PyArray_ISWRITEABLE(b)) {
+        PyErr_SetString(PyExc_TypeError, "expected contiguous float64 arrays, the second writeable");
+        return -1;
+    }
+    Py_ssize_t na = PyArray_SIZE(a), nb = PyArray_SIZE(b);
+    if (na %% nin != 0 || nb != (na / nin) * nout) {
+        PyErr_Format(PyExc_ValueError, "expected N rows of %%zd inputs and N rows of %%zd outputs; found %%zd and %%zd values",
+                     nin, nout, na, nb);
+        return -1;
+    }
+    *in = (double *)PyArray_DATA(a);
+    *res = (double *)PyArray_DATA(b);
+    *count = na / nin;
+    return 0;
+}
+
+static PyObject *core_rows(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double *in, *res, w[%(nwork)d];
+    Py_ssize_t count;
+    if (rows_of(args, nargs, %(nbuf)d, %(ncore)d, &in, &res, &count) < 0) return NULL;
+    for (Py_ssize_t i = 0; i < count; i++) core(in + i * %(nbuf)d, res + i * %(ncore)d, w);
+    Py_RETURN_NONE;
+}
+
+static PyObject *solve_rows(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
+    double *in, *res, w[%(nwork)d];
+    Py_ssize_t count;
+    if (rows_of(args, nargs, %(ncore)d, %(nsol)d, &in, &res, &count) < 0) return NULL;
+    for (Py_ssize_t i = 0; i < count; i++) solve(in + i * %(ncore)d, res + i * %(nsol)d, w);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef methods[] = {
     {"rhs", (PyCFunction)(void (*)(void))rhs, METH_FASTCALL, "the right-hand side"},
+    {"core_rows", (PyCFunction)(void (*)(void))core_rows, METH_FASTCALL, "the core at N points"},
+    {"solve_rows", (PyCFunction)(void (*)(void))solve_rows, METH_FASTCALL, "the unrolled solve at N points"},
     {NULL, NULL, 0, NULL}
 };
 
@@ -204,11 +249,35 @@ PyMODINIT_FUNC PyInit_%(name)s(void) {
 """
 
 
-class NativeRhs:
-    """The built module's ``rhs`` bound to one problem's buffers: ``call(t, x)``."""
+class NativeBlock:
+    """One block of the C module (the core, or the unrolled solve) as the compiled vectors of
+    backend.Compiled are used: ``f(values)`` for one point or rows of points, ``into(values, out)``
+    and ``raw(values, out)`` (the C function itself) for one point."""
+    backend = "c"
 
-    def __init__(self, module, source):
+    def __init__(self, fn, nargs: int, size: int):
+        self.raw, self.nargs, self.size = fn, nargs, size
+
+    def into(self, values, out):
+        self.raw(values, out)
+        return out
+
+    def __call__(self, values):
+        values = np.ascontiguousarray(values, dtype=float)
+        out = np.empty(values.shape[:-1] + (self.size,))
+        self.raw(values, out)
+        return out
+
+
+class NativeRhs:
+    """The built module: ``bind(...)`` gives its ``rhs`` on one problem's buffers, ``call(t, x)``;
+    ``core`` and ``solve`` are its two blocks."""
+
+    def __init__(self, module, source, sizes):
         self.module, self.source = module, source
+        nbuf, ncore, nsol = sizes
+        self.core = NativeBlock(module.core_rows, nbuf, ncore)
+        self.solve = NativeBlock(module.solve_rows, ncore, nsol)
 
     def bind(self, buffer, core_out, fallback):
         return partial(self.module.rhs, buffer, core_out, fallback)
@@ -240,7 +309,7 @@ def build_native(core_args, core_exprs, solve_args, solve_exprs, n: int, rtol: f
     digest = hashlib.sha256(repr(sorted(fields.items())).encode()).hexdigest()[:16]
     name = f"_nhstudy_rhs_{digest}"
     source = _TEMPLATE % dict(fields, name=name)
-    return NativeRhs(_load(name, source), source)
+    return NativeRhs(_load(name, source), source, (len(core_args), len(core_exprs), len(solve_exprs)))
 
 
 def _load(name, source):

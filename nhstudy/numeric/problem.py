@@ -79,18 +79,21 @@ def _flag(D, M):
 
 
 class _Unrolled:
-    """The unrolled solve as a compiled function of the core's output vector."""
+    """The unrolled solve as a compiled function of the core's output vector (one, or rows)."""
 
     def __init__(self, f, size):
         self._f, self.size = f, size
+        self.raw = f.unsafe_real
 
     def into(self, values, out):
-        self._f.unsafe_real(values, out)
+        self.raw(values, out)
         return out
 
     def __call__(self, values):
-        out = np.empty(self.size)
-        return self.into(np.ascontiguousarray(values, dtype=float), out)
+        values = np.ascontiguousarray(values, dtype=float)
+        if values.ndim > 1:
+            return self._f(values)
+        return self.into(values, np.empty(self.size))
 
 
 UNROLLED_MAX = 40        # coordinates plus constraint rows up to which the solve is unrolled
@@ -162,21 +165,28 @@ class NumericProblem:
         K, r = self._saddle_exprs()
         # one native call gives q', K, r and the power of the forces Q.u (the driver's energy-work
         # integral needs it at every evaluation; its own call cost 7 us against 4 us for rhs)
-        self._core = self._compile(list(eq.qdot) + _flat(K) + list(r) + [eq.power()],
-                                   keep_symbolic=self._wants_native())
+        core = [self._numeric(e) for e in list(eq.qdot) + _flat(K) + list(r) + [eq.power()]]
         self._power_at = n + (n + m) ** 2 + n + m
         self._lazy = {}
         self._k = n + m
-        solve = _unrolled_exprs(K, n, m, self._core.size) if self._core.backend in ("llvm", "lambda") else None
-        self._unrolled = None
-        if solve is not None:
-            f_ = se.Lambdify(solve[0], solve[1], backend=self._core.backend, cse=True, real=True)
-            self._unrolled = _Unrolled(f_, len(solve[1]))
         self._native = None          # backend c: the whole rhs as one C function (numeric/native.py)
         self.native_note = None      # why backend c was asked for and is not used (None otherwise)
+        self._sources = None         # (core, K) while the blocks are C: a pickle compiles them for llvm
         if self._wants_native():
-            self._build_native(solve)
+            self._build_native(core, K)
+        if self._native is None:
+            self._core, self._unrolled = self._compiled_blocks(core, K)
         self._new_buffers()
+
+    def _compiled_blocks(self, core, K):
+        """The core and the unrolled solve compiled by symengine (llvm or lambda) or numpy: the
+        solve only with symengine (without it, every solve is LAPACK's)."""
+        core_f = compile_vector(self._args, core, self.backend)
+        solve = _unrolled_exprs(K, self.n, self.m, core_f.size) if core_f.backend in ("llvm", "lambda") else None
+        if solve is None:
+            return core_f, None
+        return core_f, _Unrolled(se.Lambdify(solve[0], solve[1], backend=core_f.backend, cse=True, real=True),
+                                 len(solve[1]))
 
     def _new_buffers(self):
         n = self.n
@@ -185,36 +195,39 @@ class NumericProblem:
         self._x_in = self._buf[1:1 + 2 * n]                    # where rhs writes the state
         self._out = np.empty(self._core.size)
         # the native entry points themselves, bound once: rhs is two calls of these and little else
-        self._core_call = self._core.into
-        if self._core._f is not None and self._core.backend in ("llvm", "lambda"):
-            self._core_call = self._core._f.unsafe_real
-        self._unrolled_call = self._unrolled._f.unsafe_real if self._unrolled is not None else None
+        self._core_call = self._core.raw or self._core.into
+        self._unrolled_call = self._unrolled.raw if self._unrolled is not None else None
         self._unrolled_size = self._unrolled.size if self._unrolled is not None else 0
         if self._native is not None:     # rhs is then the C function itself; off its fast path it calls
             self.rhs = self._native.bind(self._buf, self._out, NumericProblem.rhs.__get__(self))   # this class's
 
-    def _build_native(self, solve):
-        """The C function, or (where it cannot be written or built) the llvm path with a warning
-        that says why: an optional speed-up never stops a run."""
+    def _build_native(self, core, K):
+        """The C function and its two blocks, or (where they cannot be written or built) nothing,
+        with a warning that says why: the caller then compiles the llvm path; an optional
+        speed-up never stops a run."""
         import warnings
+        from .backend import symengine_vector
         from .native import build_native
+        solve = _unrolled_exprs(K, self.n, self.m, len(core))
         if solve is None:
             why = (f"{self.n + self.m} coordinates and constraint rows are more than the unrolled solve "
                    f"takes ({UNROLLED_MAX})" if self.n + self.m > UNROLLED_MAX else "symengine is missing")
         else:
             try:
-                self._native = build_native(*self._core.symbolic, *solve, self.n, SINGULAR_RTOL)
+                self._native = build_native(*symengine_vector(self._args, core), *solve, self.n, SINGULAR_RTOL)
                 why = None
             except (RuntimeError, ValueError, OSError, ImportError) as exc:
                 why = str(exc)
-        self._core.symbolic = None
         if why:
             self.native_note = f"backend c not used for {self.system} ({self.formulation}): {why}"
-            warnings.warn(f"{self.native_note}; the right-hand side is the {self._core.backend} path", stacklevel=3)
+            warnings.warn(f"{self.native_note}; the right-hand side is the llvm path", stacklevel=4)
+            return
+        self._core, self._unrolled = self._native.core, self._native.solve
+        self._sources = (core, K)
 
     def _wants_native(self):
-        from .backend import default_backend
-        return (self.backend or default_backend()) == "c"
+        from .backend import check_backend, default_backend     # both raise for a backend not to be had
+        return (check_backend(self.backend, "compile") if self.backend else default_backend()) == "c"
 
     def with_parameters(self, values: dict) -> "NumericProblem":
         """The same compiled problem at other values of its runtime parameters (a light copy: the
@@ -250,7 +263,12 @@ class NumericProblem:
         state["equations"] = None
         for bound in ("_core_call", "_unrolled_call", "_x_in", "rhs"):     # rebuilt by __setstate__
             state.pop(bound, None)
-        state["_native"] = None      # a built C module stays in its process: the LLVM path elsewhere
+        if self._native is not None:  # a built C module stays in its process: the llvm path elsewhere
+            if self._lazy.get("_llvm_blocks") is None:
+                self._lazy["_llvm_blocks"] = self._compiled_blocks(*self._sources)
+            state["_core"], state["_unrolled"] = self._lazy["_llvm_blocks"]
+            state["_lazy"] = {k: v for k, v in self._lazy.items() if k != "_llvm_blocks"}
+            state["_native"] = state["_sources"] = None
         return state
 
     def __setstate__(self, state):
@@ -275,9 +293,9 @@ class NumericProblem:
                              f"parameter with a value: {names}")
         return e
 
-    def _compile(self, exprs, extra_args=(), keep_symbolic=False):
+    def _compile(self, exprs, extra_args=()):
         args = self._args + tuple(extra_args)
-        return compile_vector(args, [self._numeric(e, extra_args) for e in exprs], self.backend, keep_symbolic)
+        return compile_vector(args, [self._numeric(e, extra_args) for e in exprs], self.backend)
 
     def _get(self, key, build):
         f = self._lazy.get(key)
@@ -399,7 +417,7 @@ class NumericProblem:
         res = np.empty((N, 2 * n))
         res[:, :n] = out[:, :n]
         if self._unrolled is not None and N:
-            sol = self._unrolled._f(out)
+            sol = self._unrolled(out)
             with np.errstate(invalid="ignore"):
                 ok = (sol[:, 2 * n] > SINGULAR_RTOL) & (sol[:, 2 * n + 1] > SINGULAR_RTOL)
             if ok.all():
@@ -538,6 +556,6 @@ class NumericProblem:
         return lambda t, x: f(point(t, x))
 
     def __repr__(self):
-        backend = "c" if self._native is not None else self._core.backend
+        backend = self._core.backend
         return (f"NumericProblem({self.system}, {self.formulation}, n={self.n}, m={self.m}, "
                 f"backend={backend})")
