@@ -38,7 +38,6 @@ import queue
 import signal
 import sys
 import time
-import timeit
 import traceback
 from pathlib import Path
 
@@ -47,6 +46,9 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(HERE))
+
+from timing import rhs_microseconds  # noqa: E402
 
 os.environ["NHSTUDY_NO_CACHE"] = "1"     # inherited by the spawned processes: nothing from the disk cache
 
@@ -93,13 +95,6 @@ U_RANGES = {
 def system_path(name) -> Path:
     return ROOT / "systems" / f"{name}.yaml"
 
-
-def rhs_microseconds(f, repeat=5, min_time=0.2):
-    """Best of ``repeat`` timings of one call, in microseconds (timeit's autorange per repeat)."""
-    timer = timeit.Timer(f)
-    number, _ = timer.autorange()
-    number = max(number, int(number * min_time / 0.2))
-    return min(timer.repeat(repeat=repeat, number=number)) / number * 1e6
 
 
 # -- the model in plain symbols (shared by both sides, untimed) --------------------------------------
@@ -628,7 +623,7 @@ def render(rows, args) -> str:
         "PyDy's `generate_ode_function(..., generator='cython')` on the same `mass_matrix_full` and",
         "`forcing_full` (parameter values substituted; its build includes the C compile). nhstudy llvm is",
         "the default backend; nhstudy c the same equations with backend c (core and unrolled solve as one",
-        "C function; its build a whole compile with backend c, llvm vectors included). One evaluation",
+        "C function; its build a whole compile with backend c: the C code written and built). One evaluation",
         "of (q', u'), best of 5.",
         "c = llvm: max relative difference of the two nhstudy right-hand sides over the states above.",
         "",

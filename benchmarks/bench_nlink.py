@@ -21,7 +21,6 @@ import platform
 import sys
 import tempfile
 import time
-import timeit
 from pathlib import Path
 
 import numpy as np
@@ -30,16 +29,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import nlink  # noqa: E402
+from timing import interleaved_microseconds  # noqa: E402
 
 import nhstudy  # noqa: E402
-
-
-def rhs_microseconds(f, repeat=5, min_time=0.2):
-    """Best of ``repeat`` timings of one call, in microseconds (timeit's autorange per repeat)."""
-    timer = timeit.Timer(f)
-    number, _ = timer.autorange()
-    number = max(number, int(number * min_time / 0.2))
-    return min(timer.repeat(repeat=repeat, number=number)) / number * 1e6
 
 
 def nhstudy_side(n, workdir):
@@ -116,10 +108,14 @@ def main(argv=None):
                 err = max(err, np.abs(ours - other).max() / scale)
         worst = max(worst, err)
         x = rng.uniform(-1.5, 1.5, 2 * (n + 1))
-        us_ours = rhs_microseconds(lambda: problem.rhs(0.0, x))
-        us_lam = rhs_microseconds(lambda: k["f_lam"](x, 0.0, p))
-        us_cy = rhs_microseconds(lambda: k["f_cy"](x, 0.0, p)) if k["f_cy"] is not None else float("nan")
-        us_c = rhs_microseconds(lambda: native.rhs(0.0, x)) if native is not None else float("nan")
+        calls = {"ours": lambda: problem.rhs(0.0, x), "lam": lambda: k["f_lam"](x, 0.0, p)}
+        if k["f_cy"] is not None:
+            calls["cy"] = lambda: k["f_cy"](x, 0.0, p)
+        if native is not None:
+            calls["c"] = lambda: native.rhs(0.0, x)
+        us = interleaved_microseconds(calls)
+        us_ours, us_lam = us["ours"], us["lam"]
+        us_cy, us_c = us.get("cy", float("nan")), us.get("c", float("nan"))
         row = dict(n=n, ours_dc=t_derive + t_compile, ours_d=t_derive, ours_c=t_compile, c_build=t_c, us_c=us_c,
                    kane=k["kane"], kane_lam=k["kane"] + k["lam"], kane_cy=k["kane"] + k["cy"],
                    us_ours=us_ours, us_lam=us_lam, us_cy=us_cy, err=err, backend=problem._core.backend)
@@ -152,10 +148,11 @@ def render(rows, args) -> str:
         "derive+compile: nhstudy = write the system file + load_system + derive (Lagrange-d'Alembert) + compile;",
         "KanesMethod = build the sympy.physics.mechanics model + kanes_equations, then PyDy's",
         "generate_ode_function (lambdify, or cython including the C build). rhs: one evaluation of the",
-        "state derivative, best of 5. Ratios are nhstudy / peer (below 1: nhstudy faster).",
+        "state derivative, the best of 9 rounds in which every right-hand side is timed in turn.",
+        "Ratios are nhstudy / peer (below 1: nhstudy faster).",
         "nhstudy c: the same equations compiled with backend c (core and unrolled solve as one C",
-        "function, numeric/native.py); its build is a whole compile with backend c (the llvm vectors the",
-        "problem also keeps, plus the C code and gcc).",
+        "function, numeric/native.py); its build is a whole compile with backend c (the C code written",
+        "and built with gcc; no LLVM copy of it is compiled).",
         "",
         "| n | nhstudy derive+compile [s] | Kane+lambdify [s] | ratio | Kane+cython [s] | nhstudy rhs [us] "
         "| PyDy lambdify rhs [us] | ratio | PyDy cython rhs [us] | ratio | nhstudy c build [s] "

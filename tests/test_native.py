@@ -161,3 +161,17 @@ def test_every_other_evaluation_of_a_c_problem_equals_the_llvm_one(equations):
     assert isinstance(p.rhs, type(compile(equations["knife_edge"], backend="c").rhs))
     with pytest.raises(ValueError, match="N rows of"):
         p._core.raw(np.zeros(3), np.zeros(p._core.size))
+
+
+def test_common_factors_are_pulled_out_of_sums_without_changing_the_value():
+    from nhstudy.numeric.native import _pull_common_factors
+    u, a, b, c, d = se.symbols("u a b c d")
+    for e, expect in ((u * a + u * b + u * c + d, u * (a + b + c) + d),
+                      (u + u * a, u * (1 + a)),
+                      (se.sin(u * a + u * b) * 2, 2 * se.sin(u * (a + b)))):
+        got = _pull_common_factors(se, se.expand(e))
+        assert got == expect, (e, got)
+        assert se.expand(got - e) == 0
+    x = 2 * u * a * b + 3 * u * a * c - u * d          # u everywhere; then a in two of three
+    got = _pull_common_factors(se, x)
+    assert se.expand(got - x) == 0 and str(got).count("*") < str(x).count("*")

@@ -9,10 +9,13 @@ one C call parses (t, x), evaluates both blocks and returns a new array. Where a
 SINGULAR_RTOL, a result that is not finite) it calls the problem's own path instead, which solves
 by LU or raises the located error: the C function only ever takes the fast path.
 
-The cost is the compiler's: a C build per compiled problem (about a second at n = 10; the numbers
-are in benchmarks/RESULTS.md), which is why this is a choice (``NHSTUDY_BACKEND=c`` or
-``compile(..., backend="c")``) and not the default. The built module lives in memory only: nhstudy
-caches no compiled code, and a problem sent to another process uses the LLVM path there.
+The module also evaluates each block at N points (``core_rows``, ``solve_rows``: the matrices,
+``rhs_many``, the multipliers and the Jacobian use them), so a c problem compiles no LLVM copy of
+them. The cost is the compiler's: a C build per compiled problem (0.2 s more than llvm's compile
+on a small system, about the same on the bicycle; the numbers are in benchmarks/RESULTS.md and
+BODIES.md), which is why this is a choice (``NHSTUDY_BACKEND=c`` or ``compile(..., backend="c")``)
+and not the default. The built module lives in memory only: nhstudy caches no compiled code, and a
+problem pickled for another process is compiled for llvm (once, when first pickled).
 
 Constants are written as exact doubles (``%.17g``) from a table, never through the printer's 15
 digits; every other expression is symengine's own C printer.
@@ -82,6 +85,51 @@ def _exact_float(se, a) -> float:
     return float(a)
 
 
+def _pull_common_factors(se, e):
+    """``e`` with, in every sum, the factor most of its terms share taken out, again and again:
+    u*a + u*b + u*c + d -> u*(a + b + c) + d, one multiplication instead of three. (After CSE
+    the forcing of a large chain is such sums of a velocity times temporaries: 8919 -> 6922
+    multiplications in the core of the 30-link pendulum.) Mathematically equal; the rounding is
+    that of the factored form."""
+    def factors(t):
+        if isinstance(t, se.Mul):
+            return [a for a in t.args if not isinstance(a, se.Number)]
+        return [] if isinstance(t, se.Number) else [t]
+
+    def total(terms):
+        if len(terms) == 1:
+            return walk(terms[0])
+        count = {}
+        for t in terms:
+            for f in set(factors(t)):
+                count[f] = count.get(f, 0) + 1
+        best, uses = max(count.items(), key=lambda kv: kv[1], default=(None, 0))
+        if uses < 2:
+            return se.Add(*[walk(t) for t in terms])
+        inside, outside = [], []
+        for t in terms:
+            if best in factors(t):
+                if isinstance(t, se.Mul):
+                    args = list(t.args)
+                    args.remove(best)
+                    inside.append(se.Mul(*args))
+                else:                      # the term is the factor itself
+                    inside.append(se.Integer(1))
+            else:
+                outside.append(t)
+        pulled = walk(best) * total(inside)
+        return pulled + total(outside) if outside else pulled
+
+    def walk(x):
+        if isinstance(x, se.Add):
+            return total(list(x.args))
+        if x.args:
+            new = [walk(a) for a in x.args]
+            return x.func(*new) if any(n is not a for n, a in zip(new, x.args)) else x
+        return x
+    return walk(e)
+
+
 def _c_block(se, exprs, name, inputs, out, constants):
     """C functions ``name_0, name_1, ...`` and the calls of them in order: symengine's CSE of
     ``exprs``, the temporaries in a work array w (so that the code can be cut into short functions:
@@ -89,6 +137,8 @@ def _c_block(se, exprs, name, inputs, out, constants):
     i to out[i]. Every number that is not a small integer goes to the ``constants`` table (exact
     digits). Returns (definitions, calls, temporaries used)."""
     replacements, reduced = se.cse(list(exprs))
+    replacements = [(sym, _pull_common_factors(se, e)) for sym, e in replacements]
+    reduced = [_pull_common_factors(se, e) for e in reduced]
     index = {sym: k for k, (sym, _) in enumerate(replacements)}
     # a temporary used only in the function that computes it is a local (kept in a register);
     # one read by a later function goes to the work array w
@@ -318,9 +368,15 @@ def _load(name, source):
         src, lib = os.path.join(tmp, name + ".c"), os.path.join(tmp, name + suffix)
         with open(src, "w") as fh:
             fh.write(source)
-        cmd = [_compiler(), "-O2", "-shared", "-fPIC", "-fno-math-errno", "-w", src, "-o", lib, "-lm"]
-        cmd[1:1] = [f"-I{d}" for d in _includes()]
+        # built for this machine and loaded only here, so -march=native (as symengine's LLVM JIT
+        # targets the host); -ffp-contract=off keeps every operation IEEE-rounded as written (no
+        # fused multiply-adds), so the values do not depend on the CPU's features
+        cmd = [_compiler(), *[f"-I{d}" for d in _includes()], "-O2", "-march=native", "-ffp-contract=off",
+               "-shared", "-fPIC", "-fno-math-errno", "-w", src, "-o", lib, "-lm"]
         done = subprocess.run(cmd, capture_output=True, text=True)
+        if done.returncode != 0:               # a compiler that does not know the machine: generic code
+            cmd.remove("-march=native")
+            done = subprocess.run(cmd, capture_output=True, text=True)
         if done.returncode != 0:
             raise RuntimeError(f"the C build of the right-hand side failed ({' '.join(cmd[:1])}): "
                                f"{done.stderr.strip()[-2000:]}")
