@@ -174,6 +174,17 @@ def test_a_result_not_kept_is_not_stored_and_neither_is_what_reads_it(cache):
     assert hit
 
 
+def test_a_result_computed_with_another_backend_is_computed_again(cache, monkeypatch):
+    calls = []
+    monkeypatch.delenv("NHSTUDY_BACKEND", raising=False)
+    StageCache(_Study).get("simulation", "s", lambda: calls.append("default") or {"v": 1})
+    monkeypatch.setenv("NHSTUDY_BACKEND", "c")
+    _, hit = StageCache(_Study).get("simulation", "s", lambda: calls.append("c") or {"v": 1})
+    assert not hit and calls == ["default", "c"]
+    _, hit = StageCache(_Study).get("simulation", "s", lambda: calls.append("c again") or {"v": 1})
+    assert hit and calls == ["default", "c"]
+
+
 def test_fingerprints_ignore_the_line_a_spec_was_read_from_but_not_its_content():
     from nhstudy.study import SimulationSpec
     a = SimulationSpec(name="s", initial={"x": 1.0}, t_end=1.0, line=3)

@@ -25,6 +25,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import os
 import re
 from collections import Counter
 from pathlib import Path
@@ -77,7 +78,10 @@ class StageCache:
 
     def __init__(self, study):
         model = study.model
-        self.base = {"system_sha256": model.sha256, "parameters": fingerprint(model.parameter_values)}
+        # the backend too: its values agree to roundoff, but a result (and its timing) is the one
+        # computed by the backend the run names (NHSTUDY_BACKEND, as the whole-run replay keys it)
+        self.base = {"system_sha256": model.sha256, "parameters": fingerprint(model.parameter_values),
+                     "backend": os.environ.get("NHSTUDY_BACKEND") or None}
         self.keys: dict = {}
         self.unstored: set = set()      # results not in the cache (computed again next time)
         self.reused: Counter = Counter()
