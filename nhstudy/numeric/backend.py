@@ -56,7 +56,7 @@ def check_backend(name: str, origin: str) -> str:
     """``name`` if this machine has that backend; a ValueError that says what is missing otherwise."""
     if name == "c":
         from .native import native_unavailable
-        why = native_unavailable() or (None if se is not None else "symengine is not installed")
+        why = native_unavailable()          # symengine, a compiler and the headers
         if why:
             raise ValueError(f"{origin}: the c backend is not available here: {why}; "
                              f"available: {', '.join(available_backends())}")

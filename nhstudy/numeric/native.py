@@ -267,21 +267,18 @@ static int rows_of(PyObject *const *args, Py_ssize_t nargs, Py_ssize_t nin, Py_s
     return 0;
 }
 
-static PyObject *core_rows(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double *in, *res, w[%(nwork)d];
-    Py_ssize_t count;
-    if (rows_of(args, nargs, %(nbuf)d, %(ncore)d, &in, &res, &count) < 0) return NULL;
-    for (Py_ssize_t i = 0; i < count; i++) core(in + i * %(nbuf)d, res + i * %(ncore)d, w);
-    Py_RETURN_NONE;
+/* name(inputs, outputs): block at each of the N rows */
+#define ROWS(name, block, nin, nout)                                                          \
+static PyObject *name(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {            \
+    double *in, *res, w[%(nwork)d];                                                          \
+    Py_ssize_t count;                                                                        \
+    if (rows_of(args, nargs, nin, nout, &in, &res, &count) < 0) return NULL;                 \
+    for (Py_ssize_t i = 0; i < count; i++) block(in + i * (nin), res + i * (nout), w);       \
+    Py_RETURN_NONE;                                                                          \
 }
 
-static PyObject *solve_rows(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
-    double *in, *res, w[%(nwork)d];
-    Py_ssize_t count;
-    if (rows_of(args, nargs, %(ncore)d, %(nsol)d, &in, &res, &count) < 0) return NULL;
-    for (Py_ssize_t i = 0; i < count; i++) solve(in + i * %(ncore)d, res + i * %(nsol)d, w);
-    Py_RETURN_NONE;
-}
+ROWS(core_rows, core, %(nbuf)d, %(ncore)d)
+ROWS(solve_rows, solve, %(ncore)d, %(nsol)d)
 
 static PyMethodDef methods[] = {
     {"rhs", (PyCFunction)(void (*)(void))rhs, METH_FASTCALL, "the right-hand side"},
@@ -359,7 +356,7 @@ def build_native(core_args, core_exprs, solve_args, solve_exprs, n: int, rtol: f
     digest = hashlib.sha256(repr(sorted(fields.items())).encode()).hexdigest()[:16]
     name = f"_nhstudy_rhs_{digest}"
     source = _TEMPLATE % dict(fields, name=name)
-    return NativeRhs(_load(name, source), source, (len(core_args), len(core_exprs), len(solve_exprs)))
+    return NativeRhs(_load(name, source), source, (fields["nbuf"], fields["ncore"], fields["nsol"]))
 
 
 def _load(name, source):

@@ -556,6 +556,5 @@ class NumericProblem:
         return lambda t, x: f(point(t, x))
 
     def __repr__(self):
-        backend = self._core.backend
         return (f"NumericProblem({self.system}, {self.formulation}, n={self.n}, m={self.m}, "
-                f"backend={backend})")
+                f"backend={self._core.backend})")
