@@ -1,5 +1,5 @@
-"""Shared pieces of the fuzzing suite: hypothesis strategies that mutate the bundled systems and
-studies, generate expressions and hostile values, and the property every command must keep:
+"""Shared pieces of the fuzzing suite: hypothesis strategies that mutate the bundled systems,
+studies, assignments and test submissions, generate expressions and hostile values, and the property every command must keep:
 
     it ends (within its --time-limit) with exit 0, 1 or 2, and never with a traceback or an
     internal error (exit 3).
@@ -28,6 +28,8 @@ TIME_LIMIT = "20"
 
 SYSTEMS = ("knife_edge", "rolling_disk", "cart_pendulum", "pseudo_rigid_disc", "rolling_coin_bodies")
 STUDIES = ("knife_edge", "rolling_disk", "cart_pendulum")
+ASSIGNMENTS = ("knife_edge", "cart_pendulum", "rolling_coin")
+SUBMISSIONS = ROOT / "tests" / "submissions"      # <assignment>/<name>.yaml: correct, mistaken, hostile
 
 
 def invoke(*args):
@@ -72,7 +74,7 @@ def run_and_check(args, files, label):
 def bundled(kind: str, name: str):
     path = ROOT / kind / f"{name}.yaml"
     data = yaml.safe_load(path.read_text())
-    if kind == "studies" and isinstance(data.get("system"), str):
+    if kind in ("studies", "assignments") and isinstance(data.get("system"), str):
         data["system"] = str((path.parent / data["system"]).resolve()) if "/" in data["system"] else data["system"]
     return data
 

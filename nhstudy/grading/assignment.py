@@ -171,9 +171,12 @@ def _flag(P, container, key, where, default):
 
 def _system(P, data, path):
     ref = data.get("system")
-    if ref is None:
+    if ref is None:       # a missing key is named by check_keys; `system:` left empty is named here
+        if "system" in data:
+            P.add("system", "found null (the key is empty); expected a bundled system's name or a path "
+                            "relative to this file", data, "system")
         return None, None
-    if not isinstance(ref, str):
+    if not isinstance(ref, str) or not ref.strip():
         P.add("system", f"found {ref!r}; expected a bundled system's name or a path relative to this file",
               data, "system")
         return None, None
@@ -338,7 +341,8 @@ def _extras(P, kind, extras, check, cw, model, shape, data):
                                f"answer may be", check, "tol" if "tol" in check else None)
             return None
         name = check.get("stability")
-        entry = next((e for e in (data.get("equilibria") or []) if isinstance(e, dict) and e.get("name") == name), None)
+        listed = data.get("equilibria") if isinstance(data.get("equilibria"), list) else []   # else named there
+        entry = next((e for e in listed if isinstance(e, dict) and e.get("name") == name), None)
         if entry is not None and not isinstance(entry.get("family"), dict):
             P.add(f"{cw}.stability", f"'{name}' has no family: a stability change needs one", check, "stability")
             return None

@@ -39,19 +39,28 @@ class ClassOutcome:
     failed: list = field(default_factory=list)        # records of submissions that could not be graded
 
 
+def _is_entry(f: Path) -> bool:
+    """A submission in a folder: any *.yaml / *.yml that is not itself a folder. Links, devices and
+    pipes are kept so that load_submission refuses them visibly (zero points, a review note)."""
+    return f.suffix in (".yaml", ".yml") and (f.is_symlink() or not f.is_dir())
+
+
 def find_submissions(sources) -> list[Path]:
     """The submission files of the arguments, each once, in a fixed order. InputError for a path that
-    does not exist or a folder with no submissions."""
+    does not exist or a folder with no submissions. A symbolic link is never followed: given or
+    found in a folder, it is a submission that load_submission refuses."""
     out, problems = [], []
     for s in sources:
         p = Path(s)
-        if p.is_dir():
-            found = sorted(f for f in p.rglob("*") if f.is_file() and f.suffix in (".yaml", ".yml")
+        if p.is_symlink():
+            out.append(p)
+        elif p.is_dir():
+            found = sorted(f for f in p.rglob("*") if _is_entry(f)
                            and not any(part.startswith(".") for part in f.relative_to(p).parts))
             if not found:
                 problems.append(Problem(str(p), "", "folder has no submission files (*.yaml, *.yml)"))
             out += found
-        elif p.is_file():
+        elif p.exists():
             out.append(p)
         else:
             problems.append(Problem(str(p), "", "no such file or folder"))
@@ -59,7 +68,7 @@ def find_submissions(sources) -> list[Path]:
         raise InputError(problems)
     seen, unique = set(), []
     for f in out:
-        key = f.resolve()
+        key = f.parent.resolve() / f.name if f.is_symlink() else f.resolve()
         if key not in seen:
             seen.add(key)
             unique.append(f)

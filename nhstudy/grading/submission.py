@@ -9,12 +9,16 @@
 
 Loading never raises: a file that cannot be read, is not YAML or has the wrong layout comes back
 with its problems (each with file, line and YAML path), and every question it does not answer is
-graded as missing. YAML is read without tags (nothing is executed); the file size is capped.
+graded as missing. YAML is read without tags (nothing is executed); the file size is capped and
+checked before reading; a symbolic link, a device, a pipe or a folder is refused without being
+opened, so nothing a message quotes to the student comes from outside the student's own file.
 """
 from __future__ import annotations
 
 import hashlib
+import os
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -70,20 +74,56 @@ def _stem_id(path: Path) -> str:
     return stem if stem[0].isalnum() else "s" + stem[:63]
 
 
+class _Refused(Exception):
+    """A submission file that is not read: ``message`` for the student, ``review`` for the teacher."""
+
+    def __init__(self, message: str, review: str):
+        super().__init__(message)
+        self.review = review
+
+
+def _read_submission(path: Path) -> bytes:
+    """The file's bytes, read only when it is a regular file of at most MAX_SUBMISSION_BYTES: a
+    symbolic link (which could point at any file the grader can read, and whose lines a message
+    would then quote to the student), a device, a pipe or a folder is refused without opening it,
+    and the size is checked before reading (as nhstudy.yaml_reader does for every other file)."""
+    try:
+        st = os.lstat(path)
+    except OSError as exc:
+        raise _Refused(f"cannot be read: {exc.strerror or exc}", "the file could not be read") from None
+    if stat.S_ISLNK(st.st_mode):
+        raise _Refused("is a symbolic link; a submission must be the file itself (nhstudy does not follow links "
+                       "in submissions)", "the file is a symbolic link (not followed)")
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file (a device, a pipe or a socket)"
+        raise _Refused(f"is {kind}; expected a YAML file", "the file is not a regular file")
+    if st.st_size > MAX_SUBMISSION_BYTES:
+        raise _Refused(f"file of {st.st_size} bytes is larger than the limit of {MAX_SUBMISSION_BYTES} for a "
+                       f"submission", "the file is too large")
+    try:   # O_NOFOLLOW, O_NONBLOCK and fstat: the checks hold even if the file was swapped since lstat
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0))
+    except OSError as exc:
+        raise _Refused(f"cannot be read: {exc.strerror or exc}", "the file could not be read") from None
+    with os.fdopen(fd, "rb") as fh:
+        if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+            raise _Refused("is not a regular file; expected a YAML file", "the file is not a regular file")
+        raw = fh.read(MAX_SUBMISSION_BYTES + 1)
+    if len(raw) > MAX_SUBMISSION_BYTES:
+        raise _Refused(f"file of more than {MAX_SUBMISSION_BYTES} bytes is larger than the limit of "
+                       f"{MAX_SUBMISSION_BYTES} for a submission", "the file is too large")
+    return raw
+
+
 def load_submission(path, question_ids=()) -> Submission:
     path = Path(path)
     try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        p = Problem(str(path), "", f"cannot be read: {exc.strerror or exc}")
-        return Submission(str(path), "", _stem_id(path), "", {}, (p,), None, ("the file could not be read",))
+        raw = _read_submission(path)
+    except _Refused as exc:
+        p = Problem(str(path), "", str(exc))
+        return Submission(str(path), "", _stem_id(path), "", {}, (p,), None, (exc.review,))
     sha = hashlib.sha256(raw).hexdigest()
-    if len(raw) > MAX_SUBMISSION_BYTES:
-        p = Problem(str(path), "", f"file of {len(raw)} bytes is larger than the limit of {MAX_SUBMISSION_BYTES} "
-                                   f"for a submission")
-        return Submission(str(path), sha, _stem_id(path), "", {}, (p,), None, ("the file is too large",))
     try:
-        doc = load_yaml(path)
+        doc = load_yaml(path, raw)
     except InputError as exc:
         return Submission(str(path), sha, _stem_id(path), "", {}, tuple(exc.problems), None,
                           ("the file is not a readable YAML submission",))

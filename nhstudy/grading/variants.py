@@ -54,10 +54,13 @@ def _grid(P, spec, where, container, key):
     if h <= 0 or b < a:
         P.add(where, f"found from {a}, to {b}, step {h}; expected from <= to and a positive step", container, key)
         return None
-    count = int(math.floor((b - a) / h + 1e-9)) + 1
-    if count > MAX_VALUES:
-        P.add(where, f"{count} values; expected at most {MAX_VALUES}", container, key)
+    span = (b - a) / h               # inf when the grid has more values than a float can count
+    if not span < MAX_VALUES:
+        many = f"{span + 1:.3g}" if math.isfinite(span) else "more than 1.0e+308"
+        P.add(where, f"from {a}, to {b}, step {h} gives {many} values; expected at most {MAX_VALUES} (a larger "
+                     f"step or a shorter range)", container, key)
         return None
+    count = int(math.floor(span + 1e-9)) + 1
     # decimal arithmetic: 0.1 + 2*0.1 is 0.3, not 0.30000000000000004
     da, dh = Decimal(repr(float(a))), Decimal(repr(float(h)))
     return tuple(float(da + i * dh) for i in range(count))

@@ -2,7 +2,10 @@
 
 Chromium (109+), Firefox and Safari render MathML Core natively, so the HTML needs no script
 and no web font. A formula latex2mathml cannot read is shown as its LaTeX source in a
-``<code class="math-fallback">``, never dropped.
+``<code class="math-fallback">``, never dropped. Every formula is rebuilt through an allow-list of
+MathML elements and attributes before it is written (:func:`sanitize_mathml`): the LaTeX may come
+from a student, an assignment or a results.json, and ``\\text{</math><script>…}`` or
+``\\href{javascript:…}`` must stay text.
 """
 from __future__ import annotations
 
@@ -11,7 +14,8 @@ from functools import lru_cache
 
 from markupsafe import Markup, escape
 
-__all__ = ["latex_to_mathml", "convert_mathml", "fallback", "split_top_level", "estimate_width"]
+__all__ = ["latex_to_mathml", "convert_mathml", "sanitize_mathml", "UnsafeMathML", "fallback", "split_top_level",
+           "estimate_width"]
 
 
 def fallback(source: str, display: bool) -> Markup:
@@ -63,9 +67,68 @@ def _space_functions(mathml: str) -> str:
 
 
 def convert_mathml(latex: str, display: bool) -> str:
-    """MathML text for ``latex``; raises whatever latex2mathml raises on bad input."""
+    """MathML text for ``latex``, through :func:`sanitize_mathml`; raises whatever latex2mathml
+    raises on bad input, and UnsafeMathML for what is not MathML."""
     from latex2mathml.converter import convert
-    return _space_functions(convert(_prepare(latex), display="block" if display else "inline"))
+    return sanitize_mathml(_space_functions(convert(_prepare(latex), display="block" if display else "inline")))
+
+
+class UnsafeMathML(ValueError):
+    """latex2mathml's text is not plain MathML (it writes ``\\text{...}`` unescaped): shown as source."""
+
+
+MATHML_NS = "http://www.w3.org/1998/Math/MathML"
+# MathML Core's presentation elements; no semantics/annotation(-xml) (they may carry HTML), no maction
+_ELEMENTS = frozenset("""math mrow mi mn mo ms mtext mspace msup msub msubsup mfrac msqrt mroot mover munder
+    munderover mtable mtr mtd mstyle mpadded mphantom menclose merror mmultiscripts mprescripts none""".split())
+# presentation attributes only: no href, no style, no class or id, no event handlers, no namespaced ones
+_ATTRIBUTES = frozenset("""display mathvariant mathsize mathcolor mathbackground dir stretchy symmetric fence form
+    separator largeop movablelimits accent accentunder lspace rspace minsize maxsize width height depth voffset
+    linethickness bevelled numalign denomalign columnalign rowalign columnlines rowlines columnspacing
+    rowspacing columnspan rowspan frame framespacing equalrows equalcolumns notation displaystyle scriptlevel
+    align""".split())
+# a value is a word, a number with a unit, a colour or a short list of them: no ':', '(', quotes, '&'
+_VALUE = re.compile(r"^[A-Za-z0-9#.%+\- ]{0,64}$")
+
+
+def sanitize_mathml(mathml: str) -> str:
+    """``mathml`` rebuilt from its parsed tree with MathML's own elements and attributes only.
+
+    The one gate every formula passes before it is written (HTML report, handout, key, feedback,
+    the PDF's drawings): parsed by a real XML parser (no DTD, entity or processing instruction is
+    accepted), an element outside the allow-list or outside MathML's namespace makes the whole
+    formula UnsafeMathML (shown as its escaped source instead), an attribute outside the allow-list
+    or with a value other than a plain word, number or colour is dropped, and all text is escaped."""
+    import xml.etree.ElementTree as ET
+    if "<!" in mathml or "<?" in mathml:
+        raise UnsafeMathML("a declaration or processing instruction in MathML")
+    try:
+        root = ET.fromstring(mathml)
+    except ET.ParseError as exc:
+        raise UnsafeMathML(f"not well-formed MathML: {exc}") from None
+    if root.tag != "{%s}math" % MATHML_NS:
+        raise UnsafeMathML("the root is not <math>")
+    out = []
+    _write_element(root, out, top=True)
+    return "".join(out)
+
+
+def _write_element(e, out: list, top: bool = False):
+    ns, _, name = e.tag.rpartition("}")
+    if ns != "{" + MATHML_NS or name not in _ELEMENTS or (name == "math") != top:
+        raise UnsafeMathML(f"the element {name[:40]!r} is not allowed in a formula")
+    attrs = [f' xmlns="{MATHML_NS}"'] if top else []
+    attrs += [f' {k}="{escape(v)}"' for k, v in e.attrib.items() if k in _ATTRIBUTES and _VALUE.match(v)]
+    kids = list(e)
+    if not kids and not e.text:
+        out.append(f"<{name}{''.join(attrs)}/>")
+    else:
+        out.append(f"<{name}{''.join(attrs)}>{escape(e.text or '')}")
+        for k in kids:
+            _write_element(k, out)
+        out.append(f"</{name}>")
+    if not top and e.tail:
+        out.append(str(escape(e.tail)))
 
 
 # a display formula wider than this (in em, estimated) is broken into lines: the reading
