@@ -32,7 +32,7 @@ from .. import __version__
 from .store import FORMAT, read_entry, stats, write_entry
 
 __all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "lookup", "derive_key", "stats",
-           "enabled", "code_fingerprint", "timed_out", "FORMAT"]
+           "enabled", "code_fingerprint", "timed_out", "FORMAT", "check_limit", "keep_within_limit"]
 
 # the code a cached result depends on: a change to any of these files invalidates every entry
 _CODE = ("expr.py", "model.py", "bodies", "derive", "numeric", "cache")
@@ -84,6 +84,19 @@ def derive_key(model, formulations=None) -> str:
     return key_of(_derive_inputs(model, formulations))
 
 
+def check_limit() -> None:
+    """InputError (exit 2) when ``NHSTUDY_CACHE_MAX`` is set to something that is not a size."""
+    from .store import max_bytes
+    max_bytes()
+
+
+def keep_within_limit() -> int:
+    """Remove least recently used entries until the cache fits ``NHSTUDY_CACHE_MAX`` (after every
+    command that may have written to it); the number removed."""
+    from .store import evict
+    return evict(cache_dir()) if enabled() else 0
+
+
 def timed_out(der) -> bool:
     """Whether a formulation of the derivation was stopped by a time limit (machine-dependent)."""
     return any("took longer than" in str(s) for s in der.status.values())
@@ -93,7 +106,7 @@ def cached_derive(model, formulations=None):
     """``nhstudy.derive(model, formulations)``, from the cache when an entry for exactly this file
     content, these parameter values, formulations and nhstudy exists (and fits the model)."""
     from ..derive import derive
-    from .codec import CodecError, Unstorable
+    from .codec import DECODE_ERRORS, Unstorable
     from .derivation import derivation_from_payload, derivation_payload
     if not enabled():
         return derive(model, formulations)
@@ -102,7 +115,7 @@ def cached_derive(model, formulations=None):
     if payload is not None:
         try:
             hit = derivation_from_payload(payload, model)
-        except (CodecError, TypeError, ValueError, KeyError, AttributeError, RecursionError):
+        except DECODE_ERRORS:       # a damaged entry, whatever it breaks: a miss, rewritten below
             stats["corrupt"] += 1
         else:
             stats["derive_hit"] += 1
@@ -141,7 +154,7 @@ def cached_result(kind: str, compute, *, code=(), **fields):
 def lookup(kind: str, compute, *, code=(), keep=None, **fields):
     """(``cached_result(...)``, how: "hit" from the cache, "stored" computed and written, "unstored"
     computed and not written: not storable, or ``keep(result)`` false, or the cache off)."""
-    from .codec import CodecError, Unstorable, decode, encode
+    from .codec import DECODE_ERRORS, Unstorable, decode, encode
     if not enabled():
         return compute(), "unstored"
     inputs = _inputs(kind, extra_code=code_fingerprint(code) if code else None, **fields)
@@ -149,7 +162,7 @@ def lookup(kind: str, compute, *, code=(), keep=None, **fields):
     if payload is not None:
         try:
             hit = decode(payload.get("value"), payload.get("expressions")) if isinstance(payload, dict) else None
-        except (CodecError, TypeError, ValueError, KeyError, RecursionError):
+        except DECODE_ERRORS:       # a damaged entry, whatever it breaks: a miss, rewritten below
             stats["corrupt"] += 1
         else:
             if isinstance(payload, dict):

@@ -22,6 +22,7 @@ other type, cannot be stored (:class:`Unstorable`): the caller then does not cac
 """
 from __future__ import annotations
 
+import math
 import re
 
 import numpy as np
@@ -29,7 +30,7 @@ import sympy as sp
 
 from ..expr import FUNCTIONS, sym
 
-__all__ = ["encode", "decode", "CodecError", "Unstorable", "MAX_NODES"]
+__all__ = ["encode", "decode", "CodecError", "Unstorable", "MAX_NODES", "DECODE_ERRORS"]
 
 MAX_NODES = 5_000_000
 MAX_INT_CHARS = 400
@@ -47,6 +48,11 @@ class CodecError(ValueError):
 
 class Unstorable(TypeError):
     """A value the codec does not store (a node or type outside the allow-list)."""
+
+
+# what decoding a damaged entry may raise, beyond CodecError: the entry is then ignored (a miss)
+DECODE_ERRORS = (CodecError, ValueError, OverflowError, TypeError, KeyError, IndexError, AttributeError,
+                 RecursionError, MemoryError)
 
 
 class _Table:
@@ -217,6 +223,28 @@ def _decode_table(nodes):
     return out
 
 
+def _numeric(dtype: str, values: list):
+    """``values`` (JSON numbers, or [re, im] pairs for complex128) as a numpy array of ``dtype``;
+    CodecError for anything else (a value out of its type's range, a string, a nested list …)."""
+    def scalar(v):
+        return isinstance(v, (int, float)) and not (isinstance(v, bool) and dtype != "bool")
+    if dtype == "complex128":
+        ok = all(isinstance(z, list) and len(z) == 2 and all(scalar(x) for x in z) for z in values)
+        values = [complex(*z) for z in values] if ok else None
+    elif dtype == "bool":
+        ok = all(isinstance(v, bool) for v in values)
+    elif dtype == "int64":
+        ok = all(isinstance(v, int) and not isinstance(v, bool) and -2**63 <= v < 2**63 for v in values)
+    else:
+        ok = all(scalar(v) for v in values)
+    if not ok:
+        raise CodecError(f"a {dtype} value that is not one")
+    try:
+        return np.array(values, dtype=dtype)
+    except (OverflowError, ValueError, TypeError) as exc:
+        raise CodecError(f"a {dtype} value that is not one ({exc})") from None
+
+
 def _decode(d, exprs, depth):
     if depth > 64:
         raise CodecError("nested deeper than 64 levels")
@@ -246,14 +274,13 @@ def _decode(d, exprs, depth):
     if tag == "c" and isinstance(body, list) and len(body) == 2 and all(isinstance(x, (int, float)) for x in body):
         return complex(body[0], body[1])
     if tag == "n" and isinstance(body, list) and len(body) == 2 and body[0] in _DTYPES:
-        value = complex(*body[1]) if body[0] == "complex128" and isinstance(body[1], list) else body[1]
-        return np.dtype(body[0]).type(value)
-    if tag == "a" and isinstance(body, list) and len(body) == 3 and body[0] in _DTYPES and isinstance(body[1], list):
+        return _numeric(body[0], [body[1]])[0]
+    if tag == "a" and isinstance(body, list) and len(body) == 3 and body[0] in _DTYPES and isinstance(body[1], list) \
+            and isinstance(body[2], list) and all(isinstance(k, int) and not isinstance(k, bool) and k >= 0
+                                                  for k in body[1]):
         dtype, shape, flat = body
-        if dtype == "complex128":
-            flat = [complex(*z) for z in flat]
-        arr = np.array(flat, dtype=dtype)
-        if int(np.prod(shape)) != arr.size:
+        arr = _numeric(dtype, flat)
+        if math.prod(shape) != arr.size:
             raise CodecError("an array's values do not fill its shape")
         return arr.reshape(shape)
     raise CodecError(f"unknown value tag {tag!r}")

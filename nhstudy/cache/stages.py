@@ -7,6 +7,8 @@ Every stage result is stored under a key of exactly its inputs:
   study runs, nhstudy's version and a fingerprint of the whole package's code;
 * the study entry the stage reads (a simulation, a solution, one equilibria entry, one claim), as
   data (``fingerprint``), and for a simulation its initial state;
+* the content (sha256) of every other file the entry reads (``files_read``: a claim's
+  ``matches: {system: FILE}``);
 * the keys of the stages it reads: a claim reads the simulations, the equilibria entries and the
   sweeps, so their keys are part of its key (editing one simulation re-integrates that simulation
   and re-checks the claims; editing one claim re-checks that claim only).
@@ -35,7 +37,7 @@ import sympy as sp
 
 from . import lookup, stats
 
-__all__ = ["StageCache", "through", "through_figures", "fingerprint", "digest", "WHOLE_PACKAGE"]
+__all__ = ["StageCache", "through", "through_figures", "fingerprint", "digest", "files_read", "WHOLE_PACKAGE"]
 
 WHOLE_PACKAGE = (".",)          # code_fingerprint of every .py file of nhstudy
 _LEAVE_OUT = {"line"}           # fields of a spec that locate it in the file, not what it computes
@@ -65,6 +67,26 @@ def fingerprint(value):
     if isinstance(value, sp.Basic):
         return {"__expr__": sp.srepr(value)}
     return {"__repr__": f"{type(value).__name__}:{value!r}"}
+
+
+def files_read(value, _depth=0) -> dict:
+    """{path: sha256} of every object read from a file (a dataclass with ``path`` and ``sha256``: a
+    Model) in ``value``, a parsed study entry: a stage that reads another system file (a claim's
+    ``matches: {system: …}``) has that file's content in its key, not only its name."""
+    out = {}
+    if _depth > 32:
+        return out
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        names = {f.name for f in dataclasses.fields(value)}
+        if {"path", "sha256"} <= names:
+            return {str(value.path): value.sha256}
+        value = [getattr(value, n) for n in names]
+    if isinstance(value, dict):
+        value = list(value.values())
+    if isinstance(value, (list, tuple)):
+        for v in value:
+            out.update(files_read(v, _depth + 1))
+    return out
 
 
 def digest(value) -> str:
@@ -163,20 +185,25 @@ _FIGURE_FILE = re.compile(r"^figures/[A-Za-z0-9_][A-Za-z0-9_.\-]{0,150}\.(svg|pn
 
 def _write_figures(got, out_dir: Path) -> None:
     """Write stored figure files into ``out_dir``: only names of the form figures/NAME.svg|png (a
-    stored entry never names a file outside the report's figures folder)."""
+    stored entry never names a file outside the report's figures folder), an SVG as the allow-list
+    of nhstudy.svgsafe keeps it (a stored figure is data: no script or outside reference is
+    written back, whatever the entry holds); ValueError for an entry that is neither."""
+    from ..svgsafe import clean_svg
     files = got.get("files") if isinstance(got, dict) else None
     if not isinstance(files, dict) or not isinstance(got.get("records"), list):
         raise ValueError("a figure entry without its records and files")
     for rel, text in files.items():
         if not (isinstance(rel, str) and _FIGURE_FILE.match(rel) and isinstance(text, str)):
             raise ValueError(f"a figure entry names {rel!r}, not a file of the figures folder")
+    for rec in got["records"]:
+        if not isinstance(rec, dict) or any(rec.get(role) is not None and not (
+                isinstance(rec[role], str) and _FIGURE_FILE.match(rec[role])) for role in ("svg", "png")):
+            raise ValueError("a figure record names a file outside the figures folder")
+    data = {rel: clean_svg(text).encode("utf-8") if rel.endswith(".svg") else base64.b64decode(text, validate=True)
+            for rel, text in files.items()}
     (out_dir / "figures").mkdir(parents=True, exist_ok=True)
-    for rel, text in files.items():
-        path = out_dir / rel
-        if rel.endswith(".svg"):
-            path.write_text(text, encoding="utf-8")
-        else:
-            path.write_bytes(base64.b64decode(text, validate=True))
+    for rel, content in data.items():
+        (out_dir / rel).write_bytes(content)
 
 
 def _never(value) -> bool:

@@ -122,23 +122,24 @@ def _touch(path: Path) -> None:
 
 def parse_size(text: str) -> int:
     """Bytes of a size such as ``2GiB``, ``500M`` or ``1000000``; ValueError otherwise."""
-    m = re.fullmatch(r"\s*([0-9]+(?:\.[0-9]+)?)\s*([A-Za-z]*)\s*", str(text))
+    m = re.fullmatch(r"\s*([0-9]{1,18}(?:\.[0-9]{1,18})?)\s*([A-Za-z]*)\s*", str(text))
     if not m or m.group(2).lower() not in _UNITS:
         raise ValueError(f"found {text!r}; expected a size such as 2GiB, 500MB or a number of bytes")
     return int(float(m.group(1)) * _UNITS[m.group(2).lower()])
 
 
 def max_bytes() -> int:
-    """The cache's size limit: ``$NHSTUDY_CACHE_MAX`` or 2 GiB (a value that is not a size: the
-    default, and ``stats["bad_limit"]`` counts it)."""
-    raw = os.environ.get("NHSTUDY_CACHE_MAX", "").strip()
-    if not raw:
+    """The cache's size limit: ``$NHSTUDY_CACHE_MAX`` or 2 GiB. A value that is not a size is an
+    input error (exit 2, with the forms accepted), not a default: a limit one set must hold."""
+    raw = os.environ.get("NHSTUDY_CACHE_MAX", "")
+    if not raw.strip():
         return DEFAULT_MAX_BYTES
     try:
         return parse_size(raw)
-    except ValueError:
-        stats["bad_limit"] += 1
-        return DEFAULT_MAX_BYTES
+    except ValueError as exc:
+        from ..errors import InputError, Problem
+        raise InputError([Problem("NHSTUDY_CACHE_MAX", "", f"{exc} (units: {', '.join(sorted(set(_UNITS) - {''}))};"
+                                  f" or unset it for the default, 2GiB)")]) from None
 
 
 def entries(directory: Path) -> list:

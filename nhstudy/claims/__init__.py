@@ -360,18 +360,20 @@ def run(ctx) -> list:
     env = Env(ctx.model, ctx.derivation, Names(ctx.model, defs, _equilibrium_names(container), _sweep_names(container)),
               problem=ctx.problem, equilibria=ctx.equilibria, seed=ctx.seed, simulations=ctx.simulations)
     env.sweeps = getattr(ctx, "sweeps", {}) or {}
-    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None), _stage(ctx, container))
+    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None), _stage(ctx, container, parsed))
 
 
-def _stage(ctx, container):
+def _stage(ctx, container, parsed=()):
     """``stage`` for check_claims from the run's stage cache: a claim's key is the claim itself and
     everything claims read (definitions, the names they may use, the formulations derived, the
     simulations' and equilibria entries' keys, the sweeps), so editing one claim re-checks it alone."""
     stages = getattr(ctx, "stages", None)
     if stages is None:
         return None
-    from ..cache.stages import digest
+    from ..cache.stages import digest, files_read
     upstream = {"simulation": stages.keys_of("simulation"), "equilibria": stages.keys_of("equilibria")}
+    # the other files a claim reads (a matches: system), by their content
+    files = {id(entry[0]): files_read([entry[2], list(getattr(entry, "readings", ()) or ())]) for entry in parsed}
     context = digest({"definitions": container.get("definitions"), "equilibria": container.get("equilibria"),
                       "sweeps": container.get("sweeps"), "formulations": ctx.study.formulations,
                       "status": ctx.derivation.status, "seed": ctx.seed, "upstream": upstream})
@@ -381,7 +383,8 @@ def _stage(ctx, container):
     timed_out_sweep = "timeout" in json.dumps(getattr(ctx, "sweeps", None) or {}, default=str)
 
     def stage(item, compute):
-        return stages.get("claim", str(item.get("name")), compute, claim=item, context=context, depends=depends,
+        return stages.get("claim", str(item.get("name")), compute, claim=item, files=files.get(id(item)) or None,
+                          context=context, depends=depends,
                           keep=lambda got: not got["timed_out"] and not timed_out_sweep)
     return stage
 

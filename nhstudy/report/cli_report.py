@@ -33,11 +33,19 @@ def report(results_dir, fmt):
     except FileNotFoundError:
         click.echo(f"error: {path}: not found (RESULTS_DIR is a report directory of `nhstudy run`)", err=True)
         sys.exit(2)
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, RecursionError) as exc:
         click.echo(f"error: {path}: cannot be read as JSON: {exc}", err=True)
         sys.exit(2)
     if not isinstance(results, dict) or "schema" not in results:
         click.echo(f"error: {path}: does not look like an nhstudy results.json (no 'schema')", err=True)
+        sys.exit(2)
+    from .schema import results_problems
+    problems = results_problems(results, str(path))
+    if problems:              # a key of the wrong type: named, before anything is rendered
+        for p in problems:
+            click.echo(f"error: {p}", err=True)
+        click.echo(f"{len(problems)} problem{'s' if len(problems) != 1 else ''} found; no report was written.",
+                   err=True)
         sys.exit(2)
     written = write_report(results, results_dir, formats, on_message=lambda m: click.echo(f"nhstudy: {m}", err=True))
     for f in ("html", "pdf"):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..verdicts import claim_counts
-from .figures import FigureMissing, inline_svg, load_figure
+from .figures import FigureMissing, inline_svg, load_figure, report_file
 from .fmt import human, is_number
 from .svgplot import STABILITY_COLORS, Chart
 from .texexpr import TexError, expr_to_latex, name_to_latex
@@ -92,7 +92,8 @@ class Context:
         n = self.figure_number
         title = str(rec.get("title") or rec.get("key") or "")
         view = {"number": n, "title": title, "svg": None, "error": None,
-                "png": rec.get("png"), "file": rec.get("svg"), "id": f"fig-{n}"}
+                "png": rec.get("png") if report_file(rec.get("png")) else None, "file": rec.get("svg"),
+                "id": f"fig-{n}"}
         try:
             view["svg"] = load_figure(self.out_dir, rec.get("svg") or "", f"f{n}-", label=title)
         except FigureMissing as exc:
