@@ -5,7 +5,7 @@ import sympy as sp
 
 from .derive import calculate_accelerations, calculate_multipliers
 from .derive.budget import BudgetExceeded, time_limit
-from .derive.closed_form import closed_form_gate
+from .derive.closed_form import SingularClosedForm, closed_form_gate
 from .expr import to_text
 
 __all__ = ["derivation_record", "latex_blocks", "write_equation_files", "CLOSED_FORM_SECONDS"]
@@ -53,6 +53,11 @@ def derivation_record(der) -> dict:
             rec["accelerations"] = {q.name: to_text(a) for q, a in zip(eq.q, acc)}
         except BudgetExceeded as exc:
             why = str(exc)
+        except SingularClosedForm as exc:
+            rec["multipliers"] = rec["accelerations"] = None
+            rec["closed_form_note"] = (f"not written: the saddle-point matrix [[M, A^T], [A, 0]] is singular "
+                                       f"identically ({exc}), so the multipliers and accelerations are not "
+                                       f"determined by M, f and A")
     if why is not None:
         rec["multipliers"] = rec["accelerations"] = None
         rec["closed_form_note"] = (f"too large to write out symbolically: {why}; the multipliers and "

@@ -14,7 +14,7 @@ from .errors import InputError, Problem, Problems, brief, did_you_mean, key_text
 from .derive.budget import input_stage, size_problem
 from .expr import FUNCTIONS, ExprError, is_velocity, not_real_at, parse, sym, to_text, vel, velocity_of
 from .model_checks import (check_eliminations, check_generated_names, check_kinetic, check_mass_rows,
-                           generated_name)
+                           check_saddle, generated_name)
 from .resources import resolve_file
 from .yaml_reader import number_hint
 
@@ -371,7 +371,7 @@ def _build(doc) -> Model:
                 target = item.get("eliminate")
                 solution = None
                 if target is not None:
-                    solution = _solve_elimination(P, item, where, e, target, coords, eliminated)
+                    solution = _solve_elimination(P, item, where, e, target, coords, eliminated, params_values)
                     if solution is not None:
                         eliminated[target] = cname
                 holo.append(Holonomic(cname, e, target if solution is not None else None, solution))
@@ -398,7 +398,7 @@ def _build(doc) -> Model:
             solution = None
             if target is not None:
                 solution = _solve_elimination(P, {"eliminate": target}, where, e, target, coords,
-                                              eliminated)
+                                              eliminated, params_values)
                 if solution is not None:
                     eliminated[target] = cname
             holo.append(Holonomic(cname, e, target if solution is not None else None, solution))
@@ -483,14 +483,38 @@ def _build(doc) -> Model:
                           [h.name for h in holo] + [c.name for c in nonholo], body_spec if generated else None)
     P.raise_if_any()
     digest = hashlib.sha256(Path(doc.path).read_bytes()).hexdigest()
-    return Model(name=name, title=str(title), source=str(source), path=str(doc.path), sha256=digest,
-                 parameters=tuple(params), coordinates=tuple(coords), kinetic=kinetic, potential=potential,
-                 holonomic=tuple(holo), nonholonomic=tuple(nonholo), forces=forces, symmetries=tuple(syms),
-                 invariants=invariants, elements=elements, hand_kinetic=hand_kinetic, bodies=described,
-                 body_spec=body_spec if generated is not None else None)
+    model = Model(name=name, title=str(title), source=str(source), path=str(doc.path), sha256=digest,
+                  parameters=tuple(params), coordinates=tuple(coords), kinetic=kinetic, potential=potential,
+                  holonomic=tuple(holo), nonholonomic=tuple(nonholo), forces=forces, symmetries=tuple(syms),
+                  invariants=invariants, elements=elements, hand_kinetic=hand_kinetic, bodies=described,
+                  body_spec=body_spec if generated is not None else None)
+    check_saddle(P, data, model)
+    P.raise_if_any()
+    return model
 
 
-def _solve_elimination(P, item, where, e, target, coords, eliminated):
+def _real_somewhere(solution, values, samples: int = 6) -> bool:
+    """Whether a solution of sympy's that contains sqrt(-1) is real at some of a few random values of
+    its free names (the parameters at their values): sympy returns the complex roots of a cubic
+    among its solutions even for a real symbol, and writes real roots with sqrt(-1) inside."""
+    import numpy as np
+    from .derive.zero import random_point
+    e = solution.xreplace({sym(k): sp.Float(v) for k, v in values.items()})
+    free = sorted(e.free_symbols, key=lambda x: x.name)
+    rng = np.random.default_rng(0)
+    with np.errstate(all="ignore"):
+        f = sp.lambdify(free, e, modules="numpy")
+        for _ in range(samples):
+            try:
+                z = complex(f(*(complex(v) for v in random_point(free, rng).values())))
+            except (ZeroDivisionError, ValueError, TypeError, OverflowError):
+                continue
+            if np.isfinite(z.real) and np.isfinite(z.imag) and abs(z.imag) <= 1e-9 * max(1.0, abs(z)):
+                return True
+    return False
+
+
+def _solve_elimination(P, item, where, e, target, coords, eliminated, values):
     if not isinstance(target, str):
         P.add(f"{where}.eliminate", f"found {brief(target)}; expected the name of a coordinate", item, "eliminate")
         return None
@@ -515,10 +539,18 @@ def _solve_elimination(P, item, where, e, target, coords, eliminated):
         sols = sp.solve(sp.Eq(e, 0), x, dict=False)
     except (NotImplementedError, ValueError):
         sols = None
+    # sympy's complex roots go; real ones it writes with sqrt(-1) are refused below
+    sols = [s for s in sols or () if not s.has(sp.I) or _real_somewhere(s, values)]
     if not sols:
-        P.add(f"{where}.eliminate", f"'{to_text(e)} = 0' cannot be solved for '{target}' in closed form; "
+        P.add(f"{where}.eliminate", f"'{to_text(e)} = 0' cannot be solved for '{target}' in real closed form; "
                                     f"keep the constraint (drop eliminate) so it is enforced by a multiplier",
               item, "eliminate")
+        return None
+    if any(s.has(sp.I) for s in sols):
+        P.add(f"{where}.eliminate", f"'{to_text(e)} = 0' has {len(sols)} real solution(s) for '{target}', but "
+                                    f"their closed form goes through complex numbers (sqrt(-1)), which the "
+                                    f"expression language cannot write; keep the constraint (drop eliminate) so "
+                                    f"it is enforced by a multiplier", item, "eliminate")
         return None
     if len(sols) > 1:
         branches = "; ".join(f"{target} = {to_text(s)}" for s in sols)

@@ -9,7 +9,8 @@ import sympy as sp
 from .derive.budget import MAX_SUBSTITUTED_NODES, reaches_itself, substituted_sizes
 from .expr import is_velocity, sym, to_text, vel
 
-__all__ = ["generated_name", "check_generated_names", "check_kinetic", "check_mass_rows", "check_eliminations"]
+__all__ = ["generated_name", "check_generated_names", "check_kinetic", "check_mass_rows", "check_eliminations",
+           "check_saddle"]
 
 
 def generated_name(name, coordinates, constraints, quantities=None) -> str | None:
@@ -120,3 +121,57 @@ def check_mass_rows(P, data, T, coords, holo, nonholo, values):
         P.add("kinetic", f"does not involve dot({c}){at}, and no constraint determines it: the mass matrix is "
                          f"singular (a zero mass or inertia?); expected every velocity in the kinetic energy",
               data, "kinetic")
+
+
+def _constraint_place(data, name):
+    """(YAML path, container, key) of the declared constraint ``name``, or None (a generated one)."""
+    cons = data.get("constraints") if isinstance(data, dict) else None
+    for kind in ("nonholonomic", "holonomic"):
+        items = cons.get(kind) if isinstance(cons, dict) else None
+        for i, item in enumerate(items if isinstance(items, list) else ()):
+            if isinstance(item, dict) and item.get("name") == name:
+                return f"constraints.{kind}[{i}]", item, "name"
+    return None
+
+
+def check_saddle(P, data, model):
+    """The saddle-point matrix [[M, A^T], [A, 0]] must be regular somewhere (nhstudy.derive.regularity):
+    dependent or contradicting constraint rows, or a mass matrix singular on the motions the
+    constraints allow, at every sampled state, are refused (located at the last row involved, or at
+    the kinetic energy). Singular only at some states (a coordinate singularity) is accepted."""
+    from .derive.regularity import saddle_verdict
+    v = saddle_verdict(model)
+    if v is None:
+        return
+    if v.kind in ("dependent", "inconsistent"):
+        rows = ", ".join(v.rows)
+        if v.kind == "dependent":
+            message = (f"the constraint rows are dependent {v.everywhere} (rank {v.rank} of {v.m}: {rows}): "
+                       f"together they say no more than {v.rank} of them, so their multipliers are not "
+                       f"determined; remove a redundant constraint")
+        else:
+            message = (f"the constraints {rows} contradict each other {v.everywhere}: their rows are dependent "
+                       f"(rank {v.rank} of {v.m}) but their offsets are not, so no velocity satisfies them all; "
+                       f"remove or correct one of them")
+        place = next((p for p in map(lambda r: _constraint_place(data, r), reversed(v.rows)) if p), None)
+        if place is None:
+            P.add("contacts" if "contacts" in data else "constraints", message)
+        else:
+            P.add(place[0], message, place[1], place[2])
+        return
+    key = "kinetic" if "kinetic" in data else "bodies" if "bodies" in data else "particles"
+    if v.kind == "infinite":
+        P.add(key if v.what == "the mass matrix" else "constraints",
+              f"{v.what} is infinite {v.everywhere} at the parameter values (numbers beyond the floats, "
+              f"about 1.8e308); expected parameters of a size the equations can be computed with",
+              data, key if v.what == "the mass matrix" else "constraints")
+        return
+    from .derive.regularity import MASS_RTOL
+    on = " on the motions the constraints allow" if v.constrained else ""
+    inertia = (f"no inertia along {v.direction}" if v.ratio == 0 else
+               f"the inertia along {v.direction} is only {v.ratio:.2g} of its largest entry, below the "
+               f"{MASS_RTOL:g} that a solve in double precision tells from zero")
+    sizes = ", or masses and inertias of too different sizes" if v.ratio else ""
+    P.add(key, f"the mass matrix is singular{on} {v.everywhere} ({inertia}): a zero mass or inertia, or a "
+               f"velocity missing from the kinetic energy that no constraint determines{sizes}; expected a "
+               f"kinetic energy positive on every motion the constraints allow", data, key)

@@ -231,15 +231,18 @@ def test_bracket_not_applicable_for_affine_constraint(tmp_path):
 
 
 def test_bracket_not_applicable_for_dependent_constraints(tmp_path):
+    # rows dependent at the system's own values are refused when it is loaded (test_model_safety);
+    # at other values (a study's parameters) they reach the bracket, which says so
     model = _write(tmp_path, """
         name: twice
+        parameters: {k: 1}
         coordinates: [x, y]
         kinetic: (dot(x)**2 + dot(y)**2)/2
         constraints:
           nonholonomic:
             - {name: one, expr: dot(x) - dot(y)}
-            - {name: two, expr: 2*dot(x) - 2*dot(y)}
-        """)
+            - {name: two, expr: k*dot(x) - 2*dot(y)}
+        """).with_parameters({"k": 2})
     d = derive(model, ["bracket"])
     assert "dependent" in d.status["bracket"] and "one" in d.status["bracket"]
 

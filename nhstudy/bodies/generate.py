@@ -116,19 +116,37 @@ def _rigid(tree, body, chk, values):
 
 
 def _check_inertia(chk, body, I):
+    """Positive semi-definite, and the triangle inequality I1 + I2 >= I3 of the principal moments, at
+    the parameter values: decided on the matrix divided by its largest entry (so that 1e308 neither
+    overflows nor hides the others); entries that are not finite numbers are refused."""
     try:
         num = np.array(I.xreplace(chk.values).evalf(), dtype=float)
     except (TypeError, ValueError):
         return
-    ev = np.linalg.eigvalsh((num + num.T) / 2)
-    big = max(1.0, float(np.max(np.abs(ev))))
     where = f"{body.where}.inertia"
+    if not np.all(np.isfinite(num)):
+        chk.P.add(where, "is not finite at the parameter values (a number beyond the floats, about 1.8e308); "
+                         "expected moments of inertia that are finite numbers")
+        return
+    scale = float(np.max(np.abs(num)))
+    if scale == 0:
+        return
+    unit = num / scale
+    ev = np.linalg.eigvalsh((unit + unit.T) / 2)
+    big = max(1.0, float(np.max(np.abs(ev))))
+    moments = ", ".join(_moment(x, scale) for x in ev)
     if ev.min() < -1e-12 * big:
         chk.P.add(where, f"is not positive semi-definite at the parameter values: its principal moments are "
-                         f"{', '.join(f'{x:.6g}' for x in ev)}; moments of inertia cannot be negative")
+                         f"{moments}; moments of inertia cannot be negative")
     elif ev[0] + ev[1] < ev[2] - 1e-9 * big:
-        chk.P.add(where, f"violates the triangle inequality: the principal moments {', '.join(f'{x:.6g}' for x in ev)} "
+        chk.P.add(where, f"violates the triangle inequality: the principal moments {moments} "
                          f"have I1 + I2 < I3, which no rigid body has")
+
+
+def _moment(x, scale) -> str:
+    """x * scale, written without overflowing (3 * 1e308 is written 3*1e+308)."""
+    value = x * scale
+    return f"{value:.6g}" if np.isfinite(value) else f"{x:.6g}*{scale:.6g}"
 
 
 def _particle(tree, part, point_frame):

@@ -66,6 +66,7 @@ import sympy as sp
 from ..expr import TIME, parse, to_text
 from .common import elimination_subs, parameter_subs, reduce_model, tidy
 from .equations import Equations
+from .regularity import onto_holonomic
 from .zero import numerically_zero
 from ..numeric.bracket import bracket_applicability
 
@@ -367,14 +368,8 @@ def random_admissible_states(model, count: int, seed: int = 0, base=None, spread
         qv = centre + spread * rng.uniform(-1.0, 1.0, n)
         with np.errstate(all="ignore"):
             if phis is not None:
-                for _ in range(50):
-                    r = np.array(phi_f(t, *qv), dtype=float).ravel()
-                    if not np.all(np.isfinite(r)) or np.abs(r).max() < 1e-14:
-                        break
-                    J = np.array(J_f(t, *qv), dtype=float).reshape(len(r), n)
-                    qv = qv - np.linalg.pinv(J) @ r
-                r = np.array(phi_f(t, *qv), dtype=float).ravel()
-                if not np.all(np.isfinite(r)) or np.abs(r).max() > 1e-12:
+                qv = onto_holonomic(phi_f, J_f, t, qv, n)
+                if qv is None:
                     continue
             uv = rng.normal(size=n)
             if m:

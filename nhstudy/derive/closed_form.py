@@ -4,6 +4,13 @@ From M u' = f + A^T lambda and A u' + c = 0 (c the constraint bias):
     lambda = -(A M^-1 A^T)^-1 (c + A M^-1 f),   u' = M^-1 (f + A^T lambda).
 These are symbolic and can grow quickly; numeric code never needs them (it solves the
 same saddle-point system with numbers), so they are computed only on demand.
+
+M may be singular while the saddle-point matrix [[M, A^T], [A, 0]] is regular (a velocity without
+inertia that a constraint determines). Then M is replaced by Mt = M + A^T A, which is regular
+exactly when the saddle-point matrix is (for M positive semi-definite), using A u' = -c:
+    Mt u' = f + A^T (lambda - c),   mu = lambda - c = -(A Mt^-1 A^T)^-1 (c + A Mt^-1 f).
+Where even that is singular (or a closed form is not a number: 0/0), :class:`SingularClosedForm`
+is raised: the forms are not written rather than written as nan.
 """
 from __future__ import annotations
 
@@ -12,7 +19,7 @@ import sympy as sp
 from .common import tidy
 
 __all__ = ["calculate_multipliers", "calculate_accelerations", "closed_form_gate", "CLOSED_FORM_MAX_DOF",
-           "CLOSED_FORM_MAX_COUPLED", "CLOSED_FORM_MAX_OPS"]
+           "CLOSED_FORM_MAX_COUPLED", "CLOSED_FORM_MAX_OPS", "SingularClosedForm"]
 
 CLOSED_FORM_MAX_DOF = 8        # coordinates
 CLOSED_FORM_MAX_COUPLED = 4    # coordinates coupled by M (adj(M)/det(M) up to 4 x 4; larger took > 10 min)
@@ -38,31 +45,67 @@ def closed_form_gate(eq) -> str | None:
     return None
 
 
+class SingularClosedForm(ValueError):
+    """The closed forms do not exist: a matrix to invert is singular identically (det = 0)."""
+
+
 def _solve(M, rhs):
     """M^-1 rhs without sympy's default inverse (its pivoting calls simplify: ~20 s on a 2x2 Schur
     complement of the rolling coin): diagonal M divides, small M uses adj(M) / det(M) (Berkowitz,
-    division-free), larger M falls back to LU."""
+    division-free), larger M falls back to LU. SingularClosedForm where M is singular identically."""
     if M.is_diagonal():
+        if any(M[i, i] == 0 for i in range(M.rows)):
+            raise SingularClosedForm("a zero on the diagonal")
         return sp.Matrix(rhs.rows, rhs.cols, lambda i, j: rhs[i, j] / M[i, i])
     if M.rows <= 4:
         det = tidy(M.det(method="berkowitz"))
+        if det == 0:
+            raise SingularClosedForm("det = 0")
         return (M.adjugate(method="berkowitz").applyfunc(tidy) * rhs) / det
-    return M.LUsolve(rhs)
+    try:
+        return M.LUsolve(rhs)
+    except sp.matrices.exceptions.NonInvertibleMatrixError as exc:
+        raise SingularClosedForm(str(exc)) from None
+
+
+def _augmented(eq):
+    """M + A^T A, regular where the saddle-point matrix is (used where M is singular identically)."""
+    A = eq.constraint_matrix
+    return (eq.mass_matrix + A.T * A).applyfunc(tidy)
+
+
+def _finite(mat):
+    if any(e.has(sp.nan, sp.zoo, sp.oo, -sp.oo) for e in mat):
+        raise SingularClosedForm("a closed form is not a number (0/0)")
+    return mat
+
+
+def _multipliers_with(eq, M, shift):
+    f, A, c = eq.forcing, eq.constraint_matrix, eq.constraint_bias
+    Minv_f = _solve(M, f)
+    Minv_At = _solve(M, A.T)
+    S = (A * Minv_At).applyfunc(tidy)
+    rhs = -(c + A * Minv_f)
+    return _finite((_solve(S, rhs) + shift).applyfunc(tidy))
 
 
 def calculate_multipliers(eq) -> sp.Matrix:
     if eq.m == 0:
         return sp.zeros(0, 1)
-    M, f, A, c = eq.mass_matrix, eq.forcing, eq.constraint_matrix, eq.constraint_bias
-    Minv_f = _solve(M, f)
-    Minv_At = _solve(M, A.T)
-    S = (A * Minv_At).applyfunc(tidy)
-    rhs = -(c + A * Minv_f)
-    lam = _solve(S, rhs)
-    return lam.applyfunc(tidy)
+    try:
+        return _multipliers_with(eq, eq.mass_matrix, sp.zeros(eq.m, 1))
+    except SingularClosedForm:
+        return _multipliers_with(eq, _augmented(eq), eq.constraint_bias)
 
 
 def calculate_accelerations(eq, multipliers=None) -> sp.Matrix:
     lam = calculate_multipliers(eq) if multipliers is None else multipliers
-    total = eq.forcing + (eq.constraint_matrix.T * lam if eq.m else sp.zeros(eq.n, 1))
-    return _solve(eq.mass_matrix, total).applyfunc(tidy)
+    A = eq.constraint_matrix
+    try:
+        total = eq.forcing + (A.T * lam if eq.m else sp.zeros(eq.n, 1))
+        return _finite(_solve(eq.mass_matrix, total).applyfunc(tidy))
+    except SingularClosedForm:
+        if eq.m == 0:
+            raise
+        total = eq.forcing + A.T * (lam - eq.constraint_bias)
+        return _finite(_solve(_augmented(eq), total).applyfunc(tidy))

@@ -99,11 +99,20 @@ class _Unrolled:
 UNROLLED_MAX = 40        # coordinates plus constraint rows up to which the solve is unrolled
 
 
+def _structurally_singular(D) -> bool:
+    """A pivot that is zero whatever the numbers. The first such pivot is itself exactly 0 (the
+    pivots after it, which divide by it, are not looked into: walking their expression trees takes
+    minutes on the N-trailer)."""
+    return any(d == 0 for d in D)
+
+
 def _unrolled_exprs(K, n, m, core_size):
     """(arguments, [q', u', flag_M, flag_S, lambda]) of K z = r, symbolic in the core's outputs
     [q', K (row by row), r] (symengine), or None (no symengine, or a system too large to unroll).
     Entries of K that are structurally zero are left out of the factorization. The arguments are
-    named o[0], o[1], ..., as the c backend's code reads them (see symengine_vector)."""
+    named o[0], o[1], ..., as the c backend's code reads them (see symengine_vector). None also
+    where a pivot is structurally zero (a velocity without inertia that a constraint determines:
+    M is singular, the saddle-point matrix is not): LAPACK's LU solves that system."""
     k = n + m
     if se is None or k > UNROLLED_MAX:
         return None
@@ -117,12 +126,16 @@ def _unrolled_exprs(K, n, m, core_size):
     f = [args[n + k * k + i] for i in range(n)]
     c = [-args[n + k * k + n + i] for i in range(m)]       # r = [f; -c]
     LM, DM = _ldl(M)
+    if _structurally_singular(DM):
+        return None
     yf = _ldl_solve(LM, DM, f)
     flags = [_flag(DM, M)]
     if m:
         X = [_ldl_solve(LM, DM, A[i]) for i in range(m)]      # columns of M^-1 A^T
         S = [[sum((A[i][q] * X[j][q] for q in range(n)), zero) for j in range(m)] for i in range(m)]
         LS, DS = _ldl(S)
+        if _structurally_singular(DS):
+            return None
         rhs = [-(c[i] + sum((A[i][q] * yf[q] for q in range(n)), zero)) for i in range(m)]
         lam = _ldl_solve(LS, DS, rhs)
         acc = [yf[q] + sum((X[j][q] * lam[j] for j in range(m)), zero) for q in range(n)]
@@ -211,7 +224,8 @@ class NumericProblem:
         solve = _unrolled_exprs(K, self.n, self.m, len(core))
         if solve is None:
             why = (f"{self.n + self.m} coordinates and constraint rows are more than the unrolled solve "
-                   f"takes ({UNROLLED_MAX})" if self.n + self.m > UNROLLED_MAX else "symengine is missing")
+                   f"takes ({UNROLLED_MAX})" if self.n + self.m > UNROLLED_MAX else "symengine is missing"
+                   if se is None else "the mass matrix has a structurally zero pivot (a velocity without inertia)")
         else:
             try:
                 self._native = build_native(*symengine_vector(self._args, core), *solve, self.n, SINGULAR_RTOL)
