@@ -20,7 +20,8 @@ import traceback
 from pathlib import Path
 
 __all__ = ["EXIT_OK", "EXIT_FAILED", "EXIT_INPUT", "EXIT_INTERNAL", "Terminated", "describe",
-           "handle_sigterm", "restore_sigterm", "internal_error_line", "interrupted_status"]
+           "handle_sigterm", "restore_sigterm", "internal_error_line", "interrupted_status", "install_start_handlers",
+           "signal_received", "raise_if_signalled", "is_program", "exit_program"]
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 BUG_HINT = ("this is a bug in nhstudy, not in your files: please report it with the command and the input files "
@@ -32,15 +33,71 @@ class Terminated(KeyboardInterrupt):
     removed and an earlier report stays whole."""
 
 
+_received: list = []          # the signals that arrived (SIGINT, SIGTERM), even if an import swallowed the exception
+
+
 def _on_sigterm(signum, frame):
+    _received.append(signal.SIGTERM)
     raise Terminated()
 
 
-def handle_sigterm():
-    """SIGTERM is handled like SIGINT until ``restore_sigterm(previous)`` (main thread only);
-    returns the previous handler."""
+def _on_sigint(signum, frame):
+    _received.append(signal.SIGINT)
+    raise KeyboardInterrupt()
+
+
+def _at_start(signum, frame):
+    """A signal while the command line starts (its modules import, its arguments are read): nothing
+    has been written yet, so the process ends here, 130 or 143, without a traceback."""
     try:
-        return signal.signal(signal.SIGTERM, _on_sigterm)
+        os.write(2, b"\nnhstudy: interrupted\n")
+    finally:
+        os._exit(143 if signum == signal.SIGTERM else 130)
+
+
+def is_program() -> bool:
+    """Whether this process is the `nhstudy` program itself (``sys.argv[0]``), not one that imports nhstudy."""
+    return Path(sys.argv[0] if sys.argv else "").name in ("nhstudy", "nhstudy.exe", "cli.py")
+
+
+def install_start_handlers() -> None:
+    """SIGINT and SIGTERM end a starting process with 130 / 143 (nhstudy.cli calls this on import,
+    before any heavy import); a command replaces them with handle_sigterm's while it runs. Only in
+    the `nhstudy` program itself, never in a process that imports nhstudy.cli."""
+    if not is_program():
+        return
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        try:
+            signal.signal(sig, _at_start)
+        except (ValueError, OSError, AttributeError):     # not the main thread
+            pass
+
+
+def exit_program(code) -> None:
+    """End the `nhstudy` program with ``code`` (a SystemExit's): flush, run the atexit callbacks,
+    and leave without the interpreter's teardown of its modules (tenths of a second with sympy and
+    LLVM loaded, during which Python has put SIGTERM back to its default: killed, -15). Until the
+    end, a signal is answered by the start handlers: 130 / 143."""
+    import atexit
+    install_start_handlers()
+    if code is None:
+        code = EXIT_OK
+    elif not isinstance(code, int):
+        print(code, file=sys.stderr)
+        code = EXIT_FAILED
+    try:
+        atexit._run_exitfuncs()
+        sys.stdout.flush()
+        sys.stderr.flush()
+    finally:
+        os._exit(code)
+
+
+def handle_sigterm():
+    """SIGTERM is handled like SIGINT (both raise, so that the command unwinds: staging folders are
+    removed) until ``restore_sigterm(previous)`` (main thread only); returns the previous handlers."""
+    try:
+        return signal.signal(signal.SIGTERM, _on_sigterm), signal.signal(signal.SIGINT, _on_sigint)
     except (ValueError, OSError, AttributeError):     # not the main thread, or no SIGTERM
         return None
 
@@ -48,13 +105,32 @@ def handle_sigterm():
 def restore_sigterm(previous) -> None:
     if previous is not None:
         try:
-            signal.signal(signal.SIGTERM, previous)
-        except (ValueError, OSError):
+            signal.signal(signal.SIGTERM, previous[0])
+            signal.signal(signal.SIGINT, previous[1])
+        except (ValueError, OSError, TypeError):
             pass
 
 
+def signal_received():
+    """The first SIGINT / SIGTERM that arrived while a command ran, or None."""
+    return _received[0] if _received else None
+
+
+def raise_if_signalled(exc=None) -> None:
+    """Re-raise a signal that a library turned into another exception (an extension module whose
+    import was interrupted raises ImportError) or swallowed: it is never a missing package."""
+    sig = signal_received()
+    if sig is None:
+        return
+    if isinstance(exc, KeyboardInterrupt):
+        raise exc
+    raise (Terminated() if sig == signal.SIGTERM else KeyboardInterrupt()) from exc
+
+
 def interrupted_status(exc) -> int:
-    return 143 if isinstance(exc, Terminated) else 130
+    if isinstance(exc, Terminated) or (not isinstance(exc, KeyboardInterrupt) and signal_received() == signal.SIGTERM):
+        return 143
+    return 130
 
 
 def describe(exc) -> str:

@@ -3,17 +3,23 @@ exit 2 with located messages for input, 1 for a failed check, 3 with one line fo
 traceback (``--debug`` shows one)."""
 from __future__ import annotations
 
-import json
-import os
-import sys
+from .boundary import install_start_handlers as _install_start_handlers
 
-import click
+_install_start_handlers()      # before any heavy import: a signal at start-up is 130 / 143, no traceback
 
-from . import __version__
-from .boundary import (EXIT_FAILED, EXIT_INPUT, EXIT_OK, handle_sigterm, interrupted_status, report_internal,
-                       restore_sigterm)
-from .limits import StageTimeout, set_stage_seconds, stage_seconds
-from .errors import InputError
+import json  # noqa: E402
+import os  # noqa: E402
+import signal  # noqa: E402
+import sys  # noqa: E402
+
+import click  # noqa: E402
+
+from . import __version__  # noqa: E402
+from .boundary import (EXIT_FAILED, EXIT_INPUT, EXIT_OK, _received, exit_program, handle_sigterm,  # noqa: E402
+                       interrupted_status, is_program, report_internal, restore_sigterm, signal_received)
+from .limits import (MAX_STAGE_SECONDS, TOTAL_FACTOR, StageTimeout, set_stage_seconds, set_total_seconds,  # noqa: E402
+                     stage_seconds, start_total, stop_total, total_reached, total_seconds)
+from .errors import InputError  # noqa: E402
 
 __all__ = ["main", "EXIT_OK", "EXIT_FAILED", "EXIT_INPUT"]
 
@@ -22,26 +28,46 @@ def _fail_input(exc: InputError):
     for p in exc.problems:
         click.echo(f"error: {p}", err=True)
     n = len(exc.problems)
-    click.echo(f"{n} problem{'s' if n != 1 else ''} found; nothing was run.", err=True)
+    tail = getattr(exc, "tail", "nothing was run.")      # an OutputFault (nhstudy.outdir) says what was
+    click.echo(f"{n} problem{'s' if n != 1 else ''} found; {tail}", err=True)
     sys.exit(EXIT_INPUT)
 
 
 class _Guarded(click.Group):
     """A group whose commands end with an exit status and a message, never a traceback."""
 
+    def main(self, *args, **kwargs):
+        if not is_program():             # called from Python (tests, CliRunner): click's own ending
+            return super().main(*args, **kwargs)
+        try:
+            super().main(*args, **kwargs)
+            code = EXIT_OK
+        except SystemExit as exc:
+            code = exc.code
+        exit_program(code)               # no slow teardown, during which a signal would be -15
+
     def invoke(self, ctx):
         previous = handle_sigterm()      # SIGTERM unwinds like Ctrl-C while a command runs
+        _received.clear()
         debug = bool(ctx.params.get("debug"))
         limit = stage_seconds()          # --time-limit holds for this command only
         try:
-            return super().invoke(ctx)
-        except (click.exceptions.Exit, click.ClickException, click.exceptions.Abort, SystemExit):
+            out = super().invoke(ctx)
+            _exit_if_signalled()
+            return out
+        except (click.exceptions.Exit, click.ClickException, click.exceptions.Abort, SystemExit) as exc:
+            if getattr(exc, "code", getattr(exc, "exit_code", None)) not in (130, 143):
+                _exit_if_signalled()     # a signal that a library swallowed is still an interruption
             raise
         except InputError as exc:
             _fail_input(exc)
         except StageTimeout as exc:
-            click.echo(f"error: {exc}; raise --time-limit (now {stage_seconds():g} s) or make the input smaller",
-                       err=True)
+            if total_reached():
+                click.echo(f"error: {exc}; the run reached its total time limit ({total_seconds():g} s): raise "
+                           f"--total-time-limit or make the input smaller", err=True)
+            else:
+                click.echo(f"error: {exc}; raise --time-limit (now {stage_seconds():g} s) or make the input smaller",
+                           err=True)
             sys.exit(EXIT_INPUT)
         except KeyboardInterrupt as exc:
             click.echo("\nnhstudy: interrupted", err=True)
@@ -53,6 +79,13 @@ class _Guarded(click.Group):
             restore_sigterm(previous)
 
 
+def _exit_if_signalled():
+    sig = signal_received()
+    if sig is not None:
+        click.echo("\nnhstudy: interrupted", err=True)
+        sys.exit(143 if sig == signal.SIGTERM else 130)
+
+
 def _set_time_limit(ctx, param, value):
     if value is not None:
         set_stage_seconds(value)
@@ -60,10 +93,12 @@ def _set_time_limit(ctx, param, value):
 
 
 def time_limit_option(f):
-    return click.option("--time-limit", type=click.FloatRange(min=0, min_open=True), default=None,
+    return click.option("--time-limit", type=click.FloatRange(min=0, min_open=True, max=MAX_STAGE_SECONDS),
+                        default=None,
                         callback=_set_time_limit, expose_value=False, is_eager=True,
-                        help=f"Seconds each stage may take (loading, deriving, each simulation, each claim ...; "
-                             f"default {stage_seconds():g}). Past it, the stage stops with a message.")(f)
+                        help=f"Seconds each stage may take (loading, deriving, each simulation, each claim, each "
+                             f"sweep point ...; default {stage_seconds():g}, at most {MAX_STAGE_SECONDS:g}). Past "
+                             f"it, the stage stops with a message.")(f)
 
 
 @click.group(cls=_Guarded, context_settings={"help_option_names": ["-h", "--help"]})
@@ -72,6 +107,9 @@ def time_limit_option(f):
 def main(debug):
     """Derive, integrate and check constrained mechanical systems from YAML files."""
     _check_backend_variable()
+    from .cache import check_limit, keep_within_limit
+    check_limit()                # NHSTUDY_CACHE_MAX is a size, or the command stops here (exit 2)
+    click.get_current_context().call_on_close(keep_within_limit)     # after every command: within it
 
 
 BACKENDS = ("llvm", "lambda", "numpy", "c")
@@ -186,7 +224,10 @@ def validate(files):
 @click.option("--scheduler", default=None,
               help="A dask.distributed scheduler address for sweeps (default: $NHSTUDY_SCHEDULER, else local).")
 @time_limit_option
-def run(study, out_dir, fmt, baseline, quiet, workers, scheduler):
+@click.option("--total-time-limit", type=click.FloatRange(min=0, min_open=True, max=TOTAL_FACTOR * MAX_STAGE_SECONDS),
+              default=None, help=f"Seconds the whole run may take (default {TOTAL_FACTOR} x --time-limit). Past it, "
+                                 f"the stages left are not run, and the run ends with exit 2.")
+def run(study, out_dir, fmt, baseline, quiet, workers, scheduler, total_time_limit):
     """Run STUDY (a path or a bundled study's name) and write its report."""
     formats = None
     if fmt:
@@ -196,6 +237,8 @@ def run(study, out_dir, fmt, baseline, quiet, workers, scheduler):
             click.echo(f"error: --format: unknown format(s) {', '.join(bad)}; expected html, pdf, json", err=True)
             sys.exit(EXIT_INPUT)
     command = "nhstudy " + " ".join(sys.argv[1:])
+    set_total_seconds(total_time_limit)
+    start_total()                # the whole run's budget: every stage's limit is capped by what is left
     try:
         # an unchanged run first, before the symbolic and numeric libraries are even imported
         from .cache.replay import replay_run, run_inputs
@@ -210,6 +253,9 @@ def run(study, out_dir, fmt, baseline, quiet, workers, scheduler):
         click.echo("\nnhstudy: interrupted; nothing was written (a previous report in the output directory is intact)",
                    err=True)
         sys.exit(interrupted_status(exc))
+    finally:
+        stop_total()
+        set_total_seconds(None)
     sys.exit(outcome.exit_code)
 
 

@@ -59,12 +59,13 @@ class Document:
         self._lines[id(new)] = lines
 
 
-def load_yaml(path) -> Document:
+def load_yaml(path, raw: bytes | None = None) -> Document:
     """Read a YAML file safely and within bounds (nhstudy.yaml_reader: no tags, no code, a capped
-    size, nesting, alias expansion and number length, no duplicate keys), keeping line numbers."""
+    size, nesting, alias expansion and number length, no duplicate keys), keeping line numbers.
+    ``raw``: its bytes, already read by the caller (then the file is not opened again)."""
     path = Path(path)
     try:
-        data, lines = read_yaml(path)
+        data, lines = read_yaml(path, raw)
     except ReadError as exc:
         raise InputError([Problem(str(path), "", message, line) for message, line in exc.items]) from None
     return Document(path, data, lines)

@@ -4,23 +4,73 @@ importing the symbolic engine (an unchanged re-run replayed from the cache never
 from __future__ import annotations
 
 import math
+import time
 
-__all__ = ["STAGE_SECONDS", "stage_seconds", "set_stage_seconds", "BudgetExceeded", "StageTimeout"]
+__all__ = ["STAGE_SECONDS", "MAX_STAGE_SECONDS", "TOTAL_FACTOR", "stage_seconds", "set_stage_seconds",
+           "capped_seconds", "total_seconds", "set_total_seconds", "start_total", "stop_total", "total_reached",
+           "total_reason", "BudgetExceeded", "StageTimeout"]
 
 STAGE_SECONDS = 300.0            # the default of --time-limit: each stage (see README, "Limits")
+MAX_STAGE_SECONDS = 86400.0      # the largest time limit anywhere (--time-limit, a sweep's time_limit): a day
+
+TOTAL_FACTOR = 10                # the default of --total-time-limit: 10 x --time-limit for a whole run
 
 _stage = [STAGE_SECONDS]
+_total = [None]                  # --total-time-limit, None: TOTAL_FACTOR x the stage limit
+_deadline = [None]               # (time.monotonic() at which the run's budget ends, its seconds) while a run runs
 
 
 def stage_seconds() -> float:
-    """The time limit of one stage (``--time-limit``), in seconds."""
-    return _stage[0]
+    """The time limit of one stage (``--time-limit``), in seconds; while a run has a total budget
+    (``--total-time-limit``), never more than what is left of it (at least a millisecond)."""
+    if _deadline[0] is None:
+        return _stage[0]
+    return max(min(_stage[0], _deadline[0][0] - time.monotonic()), 1e-3)
+
+
+def total_seconds() -> float:
+    """The time limit of a whole run (``--total-time-limit``, default TOTAL_FACTOR x ``--time-limit``)."""
+    return _total[0] if _total[0] is not None else TOTAL_FACTOR * _stage[0]
+
+
+def set_total_seconds(seconds) -> None:
+    if seconds is not None and not (isinstance(seconds, (int, float)) and math.isfinite(seconds)
+                                    and 0 < seconds <= TOTAL_FACTOR * MAX_STAGE_SECONDS):
+        raise ValueError(f"a total time limit is a positive number of seconds, at most "
+                         f"{TOTAL_FACTOR * MAX_STAGE_SECONDS:g}; found {seconds!r}")
+    _total[0] = None if seconds is None else float(seconds)
+
+
+def start_total() -> None:
+    """The run's budget starts now (nhstudy.run.run_study)."""
+    seconds = total_seconds()
+    _deadline[0] = (time.monotonic() + seconds, seconds)
+
+
+def stop_total() -> None:
+    _deadline[0] = None
+
+
+def total_reached() -> bool:
+    return _deadline[0] is not None and time.monotonic() >= _deadline[0][0]
+
+
+def total_reason() -> str:
+    seconds = _deadline[0][1] if _deadline[0] is not None else total_seconds()
+    return (f"not run: the run reached its total time limit ({seconds:g} s, --total-time-limit; default "
+            f"{TOTAL_FACTOR} x --time-limit)")
 
 
 def set_stage_seconds(seconds: float) -> None:
-    if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and seconds > 0):
-        raise ValueError(f"a time limit is a positive number of seconds; found {seconds!r}")
+    if not (isinstance(seconds, (int, float)) and math.isfinite(seconds) and 0 < seconds <= MAX_STAGE_SECONDS):
+        raise ValueError(f"a time limit is a positive number of seconds, at most {MAX_STAGE_SECONDS:g}; "
+                         f"found {seconds!r}")
     _stage[0] = float(seconds)
+
+
+def capped_seconds(own: float) -> float:
+    """A limit of the input's own (a sweep's ``time_limit`` per point) under ``--time-limit``: the smaller."""
+    return min(float(own), stage_seconds())
 
 
 class BudgetExceeded(Exception):

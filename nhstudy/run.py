@@ -14,7 +14,6 @@ import csv
 import json
 import os
 import platform
-import shutil
 import time
 from datetime import datetime, timezone
 from pathlib import Path
@@ -25,9 +24,10 @@ from . import __version__
 from .boundary import describe as _where
 from .context import StudyContext
 from .derive.budget import StageTimeout, stage_seconds, time_limit
+from .limits import total_reached, total_reason, total_seconds
 from .errors import InputError, Problem
 from .expr import to_text
-from .outdir import check_out_dir, release, staging_dir, swap_in
+from .outdir import check_out_dir, discard, staging_dir, swap_in
 from .progress import Progress as _Progress, RunOutcome, default_out_dir
 
 __all__ = ["run_study", "RunOutcome", "default_out_dir", "swap_in"]
@@ -352,7 +352,8 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
             raise InputError([Problem(str(baseline), "", f"cannot be read as JSON: {exc}")]) from None
     timings = {"load": time.perf_counter() - t0}
     formats = tuple(formats) if formats else study.formats
-    out_dir = check_out_dir(out_dir if out_dir is not None else default_out_dir(study))
+    out_dir = check_out_dir(out_dir if out_dir is not None else default_out_dir(study),
+                            inputs=(study.path, study.system_path))
     progress.log(f"study {study.title} ({study.path}) -> {out_dir}")
     ctx, t_prep = _prepare(study, progress)
     timings.update(t_prep)
@@ -366,9 +367,8 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
         if study.sweeps:
             from .sweeps import clear_checkpoints
             clear_checkpoints(out_dir)      # the report holds them now
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        release(staging)
+    except BaseException as exc:
+        discard(staging, out_dir, exc)      # a full disk is an OutputFault (exit 2), not a bug
         raise
     outcome.out_dir = out_dir
     _evict_cache()
@@ -401,8 +401,11 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         progress.log("  the comparison reused from the cache")
     timings["formulations"] = time.perf_counter() - t0
     records, section_errors = {}, {}
+    not_run = {}                     # stages left out when the run's total time limit was reached
     symmetries = None
-    if study.model.symmetries or study.model.invariants:
+    if (study.model.symmetries or study.model.invariants) and _past_total(not_run, "symmetries", progress):
+        pass
+    elif study.model.symmetries or study.model.invariants:
         t0 = time.perf_counter()
         progress.log("verifying the declared symmetries and invariants")
         try:
@@ -421,6 +424,9 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
                     progress.log(f"  symmetry {name} {word}: {rec['detail']}")
         timings["symmetries"] = time.perf_counter() - t0
     for section in ("equilibria", "sweeps", "claims"):
+        if (study.sweeps if section == "sweeps" else getattr(study, section) is not None) and \
+                _past_total(not_run, section, progress):
+            continue
         if section == "sweeps":          # after the equilibria (a sweep grids one), before the claims
             if study.sweeps:
                 t0 = time.perf_counter()
@@ -523,6 +529,11 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
                                 "mass-matrix or constraint evaluation counts as one)")
     results["figures"] = ctx.figures
     exit_code = EXIT_OK if passed else EXIT_FAILED
+    if not_run or total_reached():       # a limit reached, never a verdict: exit 2, what was not run said
+        results["limit_reached"] = {"limit": "--total-time-limit", "seconds": total_seconds(), "not_run": not_run}
+        progress.log(f"the run reached its total time limit ({total_seconds():g} s, --total-time-limit)"
+                     + (f"; not run: {', '.join(not_run)}" if not_run else ""))
+        exit_code = EXIT_INPUT
     if base is not None:
         from .report.compare import compare_results
         comp = compare_results(base, results, baseline_path=str(baseline_path))
@@ -535,13 +546,15 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         progress.log(reused)
     text = json.dumps(_jsonable(results), indent=2, allow_nan=False)    # fails early on a bad record
     written, report_s = {}, {}
+    records = json.loads(text)      # the reports are rendered from the records, as a replay renders them
+    _clean_figures(staging)
     for fmt in ("html", "pdf"):
         if fmt in formats:
             from .report import write_report
             progress.log(f"writing report.{fmt}" + (" (WeasyPrint: the longest step for a long report)"
                                                     if fmt == "pdf" else ""))
             t0 = time.perf_counter()
-            written.update(write_report(results, staging, {fmt}, on_message=progress.warn))
+            written.update(write_report(records, staging, {fmt}, on_message=progress.warn))
             report_s[f"report_{fmt}"] = round(time.perf_counter() - t0, 4)
     if written:     # results.json last, with the report's own timings (the same in the HTML and the PDF)
         results["provenance"]["timings"].update(report_s)
@@ -551,12 +564,23 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
     return RunOutcome(exit_code, staging, results, files)
 
 
+def _clean_figures(staging: Path) -> None:
+    """Every SVG figure file as the figure allow-list keeps it (nhstudy.svgsafe: what a replay or a
+    cached figure writes back), so that a run's files are the same whether drawn or reused."""
+    from .svgsafe import SvgRefused, clean_svg
+    for path in sorted((staging / "figures").glob("*.svg")):
+        try:
+            path.write_text(clean_svg(path.read_text(encoding="utf-8")), encoding="utf-8")
+        except (SvgRefused, OSError, UnicodeDecodeError):
+            pass            # left as drawn: the report names a figure it cannot read
+
+
 def _replayable(ctx, outcome, replay_key) -> bool:
     """Whether the run may be replayed for the same inputs: every stage result stored (none
     depends on the machine), the derivation complete, no section failed, and the study read is
     the one the key hashed."""
     from .cache import timed_out
-    return (replay_key is not None and not ctx.stages.unstored and not timed_out(ctx.derivation)
+    return (replay_key is not None and "limit_reached" not in outcome.results and not ctx.stages.unstored and not timed_out(ctx.derivation)
             and "errors" not in outcome.results and not ctx.study.sweeps
             and replay_key["files"].get("study") == ctx.study.sha256
             and replay_key["files"].get("system") == ctx.model.sha256)
@@ -564,10 +588,8 @@ def _replayable(ctx, outcome, replay_key) -> bool:
 
 def _evict_cache():
     """Keep the cache within NHSTUDY_CACHE_MAX (least recently used entries first)."""
-    from .cache import cache_dir, enabled
-    from .cache.store import evict
-    if enabled():
-        evict(cache_dir())
+    from .cache import keep_within_limit
+    keep_within_limit()
 
 
 def _sweeps(ctx, progress, records, section_errors):
@@ -602,6 +624,15 @@ def _drop_stability_strips(ctx, staging):
         else:
             keep.append(f)
     ctx.figures[:] = keep
+
+
+def _past_total(not_run, stage, progress) -> bool:
+    """Whether the run's total time limit is reached; if so ``stage`` is recorded as not run."""
+    if not total_reached():
+        return False
+    not_run[stage] = total_reason()
+    progress.log(f"{stage}: {not_run[stage]}")
+    return True
 
 
 def _check(name, measured, limit, applicable=True, note=None):

@@ -50,6 +50,13 @@ MAX_STEPS = 50_000_000
 # members x samples at most MAX_ENSEMBLE_POINTS output points (rows of its CSV)
 MAX_MEMBERS = 1000
 MAX_ENSEMBLE_POINTS = 1_000_000
+# and its memory: each output point holds t, the member, q, u, the multipliers, E, W, the energy error,
+# phi and the residuals (ensemble_values_per_point), each value costing ENSEMBLE_BYTES_PER_VALUE bytes
+# while it is integrated, measured and written (89 measured: n_trailer, 1000 x 1000, 41 values a point,
+# 3.66 GB, 797 MB of CSV); at most MAX_ENSEMBLE_BYTES (1.5 GiB), which keeps the CSV near 300 MB
+# and lets a small system have all of MAX_ENSEMBLE_POINTS (the knife edge: 13 values, 1.25 GB)
+ENSEMBLE_BYTES_PER_VALUE = 96
+MAX_ENSEMBLE_BYTES = 3 << 29
 GRID_KEYS = ("from", "to", "num")
 
 
@@ -120,6 +127,18 @@ class Study:
         return float(self.checks.get("solution_error", DEFAULT_SOLUTION_ERROR))
 
 
+def ensemble_values_per_point(model) -> int:
+    """The values of one output point of an ensemble (one row of its CSV)."""
+    n, h = len(model.free_coordinates), len(model.holonomic)
+    m = h + len(model.nonholonomic)
+    return 2 + 2 * n + 2 * m + 3 + h
+
+
+def ensemble_bytes(model, members: int, samples: int) -> int:
+    """The estimated memory of an ensemble of ``members`` x ``samples`` output points, in bytes."""
+    return members * samples * ensemble_values_per_point(model) * ENSEMBLE_BYTES_PER_VALUE
+
+
 def resolve_study(ref) -> Path:
     """A path to a study file, or the name of a bundled study."""
     return resolve_file("studies", ref)
@@ -127,9 +146,13 @@ def resolve_study(ref) -> Path:
 
 def section_module(name: str):
     """The package that owns a study section (``equilibria`` or ``claims``), or None if not in this build."""
+    from .boundary import raise_if_signalled
     try:
         mod = importlib.import_module(f"nhstudy.{name}")
-    except ImportError:
+    except ImportError as exc:
+        raise_if_signalled(exc)         # an import that SIGINT / SIGTERM interrupted is not a missing package
+        if getattr(exc, "name", None) != f"nhstudy.{name}":
+            raise                       # a dependency of it that fails to import: a broken install, not "not in this build"
         return None
     if not (callable(getattr(mod, "validate", None)) and callable(getattr(mod, "run", None))):
         return None
@@ -319,6 +342,12 @@ def _simulation(P, item, where, model, values, seen, i):
         P.add(f"{where}.samples", f"{len(members)} members x {samples} samples = {len(members) * samples} output "
                                   f"points; expected at most {MAX_ENSEMBLE_POINTS} (fewer samples or members)",
               item, "samples")
+    elif members and samples is not None and ensemble_bytes(model, len(members), samples) > MAX_ENSEMBLE_BYTES:
+        per = ensemble_values_per_point(model)
+        P.add(f"{where}.samples", f"{len(members)} members x {samples} samples x {per} values x "
+                                  f"{ENSEMBLE_BYTES_PER_VALUE} bytes = an estimated "
+                                  f"{ensemble_bytes(model, len(members), samples)} bytes of memory; expected at most "
+                                  f"{MAX_ENSEMBLE_BYTES} (1.5 GiB; fewer samples or members)", item, "samples")
     plot = item.get("plot")
     if plot is not None:
         states = list(model.free_coordinates) + [f"dot({c})" for c in model.free_coordinates]

@@ -7,7 +7,8 @@ What a file may not do (each is refused with its line, before anything else read
 
 * be larger than ``MAX_FILE_BYTES``, or not be a regular file (checked before it is read, and the
   read itself stops there: a 5 GB file or ``/dev/zero`` costs nothing);
-* contain control characters (raw, or written as escapes in a quoted string) or invalid UTF-8;
+* contain control characters or surrogates (raw, or written as escapes in a quoted string) or
+  invalid UTF-8;
 * nest collections deeper than ``MAX_NESTING`` (the composer would recurse);
 * expand aliases into more than ``MAX_ALIAS_NODES`` nodes beyond those written (a billion laughs),
   or make an alias refer to itself;
@@ -120,12 +121,18 @@ _CONTROL = {c for c in range(32) if chr(c) not in "\t\n\r"} | {127}
 
 
 def _construct_str(loader, node):
-    """A string may not carry a control character, even written as an escape ("\\0", "\\x07")."""
+    """A string may not carry a control character, even written as an escape ("\\0", "\\x07"), nor a
+    surrogate ("\\ud800": half of a UTF-16 pair, not a character; no file or report can hold it)."""
     value = loader.construct_scalar(node)
     bad = next((ch for ch in value if ord(ch) in _CONTROL), None)
     if bad is not None:
         raise ReadError(f"a string contains the control character U+{ord(bad):04X}; expected printable text",
                         _line(node.start_mark))
+    bad = next((ch for ch in value if 0xD800 <= ord(ch) <= 0xDFFF), None)
+    if bad is not None:
+        raise ReadError(f"a string contains the surrogate U+{ord(bad):04X} (written as an escape: half of a UTF-16 "
+                        f"pair, not a character); expected text, with a character beyond U+FFFF written as "
+                        f"itself or as \"\\U0001F600\"", _line(node.start_mark))
     return value
 
 
@@ -194,9 +201,10 @@ def _read_bytes(path: Path) -> bytes:
     return raw
 
 
-def read_yaml(path):
-    """(data, lines): the file's data and {id(container): {key: line}}; or ReadError."""
-    raw = _read_bytes(Path(path))
+def read_yaml(path, raw: bytes | None = None):
+    """(data, lines): the file's data and {id(container): {key: line}}; or ReadError. ``raw``: the
+    file's bytes when the caller has read them itself (within its own, stricter limits)."""
+    raw = _read_bytes(Path(path)) if raw is None else raw
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:

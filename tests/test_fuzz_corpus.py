@@ -31,6 +31,10 @@ def _out(tmp_path, kind):
         blocker = tmp_path / "blocker"
         blocker.write_text("a file where a folder should be\n")
         out = blocker / "reports" / "out"
+    elif kind == "dot":                       # --out . : the corpus folder itself, which holds the study
+        out = Path(".")
+    elif kind == "proc":
+        out = Path("/proc/x")
     else:
         out = tmp_path / "out"
     return out
@@ -41,6 +45,14 @@ def _generated(tmp_path, kind):
         f = tmp_path / "huge.yaml"
         with open(f, "wb") as fh:
             fh.truncate(5 * 1024 ** 3)         # sparse: no disk is used, and nothing may read it all
+        return f
+    if kind == "symlink_to_outside":         # a submission that is a link to a file outside its folder
+        (tmp_path / "outside").mkdir()
+        secret = tmp_path / "outside" / "secret.yaml"
+        secret.write_text("SECRET_line: [not, yaml\n")
+        (tmp_path / "submission").mkdir()
+        f = tmp_path / "submission" / "submission.yaml"
+        f.symlink_to(secret)
         return f
     raise AssertionError(kind)
 
@@ -53,6 +65,9 @@ def test_corpus_input_has_its_outcome(name, tmp_path):
     if spec["command"] == "run":
         out = _out(tmp_path, spec.get("out"))
         args = ["run", "--time-limit", limit, "--format", "json", "--quiet", "--out", out, f]
+    elif spec["command"] == "grade":          # the file is the submission; `assignment:` a bundled name or file
+        args = ["grade", spec["assignment"], f, "--out", tmp_path / "grades", "--format", "html,json,gradescope",
+                "--quiet", "--workers", "1"]
     else:
         args = [spec["command"], "--time-limit", limit, f]
     cwd = os.getcwd()

@@ -16,8 +16,9 @@
 
 Exactly one of reverses, first_zero, final and matches. A sign change counts only once the expression has
 moved to the other side by more than 1e-9 of its largest magnitude along the run. A simulation that
-failed is checked over the part it computed, and the detail says so; one that was not run leaves
-the claim undetermined.
+failed, or stopped before its t_end, or was not run leaves the claim undetermined, with the reason:
+the part it computed is not the motion the claim is about (its last states are often the blow-up
+that stopped it).
 """
 from __future__ import annotations
 
@@ -25,7 +26,7 @@ import numpy as np
 
 from ..errors import did_you_mean
 
-__all__ = ["KEY", "FIELDS", "parse", "check", "first_sign_change"]
+__all__ = ["KEY", "FIELDS", "parse", "check", "first_sign_change", "incomplete"]
 
 KEY = "trajectory"
 MEASURES = ("reverses", "first_zero", "final", "matches")
@@ -177,6 +178,22 @@ def first_sign_change(t, values):
     return None, None
 
 
+def incomplete(name, result, record=None):
+    """Why the simulation ``name`` is not a whole motion (failed, or stopped before its t_end), or None."""
+    t = np.asarray(result.t, dtype=float)
+    t_end = (record or {}).get("t_end")
+    stopped = getattr(result, "t_stopped", None)
+    at = stopped if stopped is not None else (float(t[-1]) if t.size else float("nan"))
+    of = f" of {float(t_end):g}" if isinstance(t_end, (int, float)) else ""
+    if getattr(result, "status", "ok") != "ok":
+        return (f"the simulation '{name}' failed at t = {at:.6g}{of} ({result.message}); a claim about its motion "
+                f"is not decided on the part it computed")
+    if t.size == 0 or (isinstance(t_end, (int, float)) and t[-1] < float(t_end) * (1 - 1e-12) - 1e-12):
+        return (f"the simulation '{name}' stopped at t = {at:.6g}{of} before its end; a claim about its motion is "
+                f"not decided on the part it computed")
+    return None
+
+
 def check(spec, env, assume):
     sim = env.simulations.get(spec["simulation"]) if env.simulations else None
     result = sim.get("result") if isinstance(sim, dict) else None
@@ -193,13 +210,14 @@ def check(spec, env, assume):
                           f"{', '.join(conflicts)}"}
     problem = sim["problem"]
     t = np.asarray(result.t, dtype=float)
+    why = incomplete(spec["simulation"], result, sim.get("record"))
+    if why:
+        return {"verdict": "undetermined", "measured": None, "detail": why}
     if spec["measure"] == "matches":
         return _matches(spec, env, sim, result, problem, t)
     f = problem.evaluate(env.expand(spec["f"], assume))
     values = np.array([f(ti, xi) for ti, xi in zip(t, result.X)])
     span = f"over t = {t[0]:g} to {t[-1]:g} ({len(t)} samples)"
-    if getattr(result, "status", "ok") == "failed":
-        span += f"; the simulation failed at t = {t[-1]:g}, so only what it computed is used"
     measure, want = spec["measure"], spec["equals"]
     t0, _ = first_sign_change(t, values)
     if measure == "reverses":

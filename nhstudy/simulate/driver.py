@@ -21,7 +21,12 @@ from .base import solver_class
 from .stepdrift import StepDrift
 from .system import SimSystem
 
-__all__ = ["SimResult", "integrate"]
+__all__ = ["SimResult", "integrate", "FIXED_STEP_ENERGY_ERROR"]
+
+# A fixed-step method has no error estimate to shrink its step by: its run fails once the energy
+# error |E(t) - E(0) - W(t)| / max(1, |E(0)|) passes this (a symplectic step keeps it O(h^2) small
+# on a motion it resolves; past the energy scale itself the step has jumped a singularity)
+FIXED_STEP_ENERGY_ERROR = 1.0
 
 
 @dataclass
@@ -90,9 +95,9 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
         if not np.all(np.isfinite(y0)):
             return _failed_at_start(spec, x0, t0, started, "the initial state is not finite")
 
-        def make(ta, ya):
+        def make(ta, ya, **more):
             return cls(system, ta, ya, t1, rtol=spec.rtol, atol=spec.atol, max_step=spec.max_step,
-                       step=spec.step)
+                       step=spec.step, **more)
 
         with np.errstate(all="ignore"):      # overflow and NaN are found in the state, and recorded
             solver = make(t0, y0)
@@ -119,7 +124,8 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                 break
             if time.perf_counter() - started > wall_seconds:
                 status, message = "failed", (f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall "
-                                             f"time, the limit of one simulation (--time-limit)")
+                                             f"time, the limit of one simulation (--time-limit, or what was left of "
+                                             f"--total-time-limit)")
                 extra["wall_limited"] = True      # depends on the machine: never reused from a cache
                 break
             with np.errstate(all="ignore"):
@@ -129,7 +135,7 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                 break
             x = solver.y[:-1]
             kept = solver.y                   # the state the motion continues from (projected, if it projects)
-            why = system.domain_violation(solver.t, x)
+            why = system.domain_violation(solver.t, x, step=True)
             if why:
                 status, message = "failed", f"{why} at t = {solver.t:.6g}"
                 break
@@ -149,9 +155,15 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                 if spec.stabilize == "projection":
                     y = kept = system.project(solver.t, solver.y)
                     if solver.status == "running" and not _reset(solver, y):
-                        solver = _restart(make, solver, y)   # restart from the projected state
+                        if _beyond_tolerance(solver, y, spec):
+                            solver = _restart(make, solver, y)   # restart from the projected state
+                        else:
+                            kept = solver.y      # within the error it accepts: its history goes on
             if drift is not None:
                 drift.update(t_step, kept[None, :])
+                if cls.fixed_step and drift.energy[0] > FIXED_STEP_ENERGY_ERROR:
+                    status, message = "failed", _energy_blowup(drift.energy[0], t_step, solver)
+                    break
             if progress is not None and (solver.t - last_report) > 0.02 * (t1 - t0):
                 last_report = solver.t
                 progress((solver.t - t0) / (t1 - t0))
@@ -182,6 +194,12 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
     return res
 
 
+def _energy_blowup(error, t, solver) -> str:
+    return (f"the energy error reached {error:.3g} at t = {t:.6g} (relative to max(1, |E(0)|); a fixed-step method "
+            f"stops past {FIXED_STEP_ENERGY_ERROR:g}): the step {solver.h:.3g} does not resolve the motion there "
+            f"(a singularity or a blow-up); try a smaller step or an adaptive method")
+
+
 def _reason(exc) -> str:
     if isinstance(exc, NHStudyError):
         return str(exc)
@@ -197,9 +215,19 @@ def _steps(solver):
 def _restart(make, solver, y):
     """A fresh solver at the projected state (scipy's multistep memory would be invalid)."""
     total = _steps(solver)
-    new = make(solver.t, y)
+    h = getattr(solver, "step_size", None)
+    new = make(solver.t, y, first_step=h) if h else make(solver.t, y)
     new._total_steps = total
     return new
+
+
+def _beyond_tolerance(solver, y, spec):
+    """Whether the projection moved the state by more than the solver's own error tolerance
+    (atol + rtol |y| in some component). A multistep method (BDF, LSODA) restarts at order 1 with
+    a new history: restarting it after every step keeps it at order 1 and at tiny steps (LSODA on
+    the knife edge reached t = 0.016 of 20 in 15 s), so it is restarted only past its tolerance."""
+    scale = spec.atol + spec.rtol * np.maximum(np.abs(y), np.abs(solver.y))
+    return bool(np.any(np.abs(y - solver.y) > scale))
 
 
 def _reset(solver, y):

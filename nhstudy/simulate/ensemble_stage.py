@@ -29,7 +29,23 @@ import numpy as np
 __all__ = ["simulate_ensemble", "ensemble_record"]
 
 
-def _write_csv(path: Path, problem, members, series):
+def _out_of_time(problem, res, limit, doing):
+    """Mark member ``res`` failed: the stage reached --time-limit while ``doing``; returns its series
+    (not measured: NaN) in the form of compute's."""
+    res.status = "failed"
+    res.message = (f"not finished: the stage reached its time limit ({limit:g} s, --time-limit) while {doing}"
+                   + (f"; {res.message}" if res.message and res.message != "reached t_end" else ""))
+    res.t_stopped = float(res.t[-1]) if len(res.t) else None
+    res.extra["wall_limited"] = True            # depends on the machine: never reused from a cache
+    k, nan = len(res.t), float("nan")
+    return {"E": np.full(k, nan), "err": np.full(k, nan), "pos": np.full((k, len(problem.holonomic_names)), nan),
+            "vel": np.full((k, problem.m), nan), "lam": np.full((k, problem.m), nan), "drift": nan,
+            "cd": {"position": nan, "velocity": nan, "max": nan}}
+
+
+def _write_csv(path: Path, problem, members, series, deadline=None):
+    """The members' rows; with ``deadline`` (time.perf_counter()), stops at the first member past it.
+    Returns how many members were written."""
     path.parent.mkdir(parents=True, exist_ok=True)
     head = ["member", "t"] + list(problem.state_names) + [f"lambda_{c}" for c in problem.constraint_names] + \
         ["energy", "work", "energy_error"] + [f"phi_{c}" for c in problem.holonomic_names] + \
@@ -38,11 +54,14 @@ def _write_csv(path: Path, problem, members, series):
         w = csv.writer(fh)
         w.writerow(head)
         for j, (res, (E, err, pos, vel, lam)) in enumerate(zip(members, series)):
+            if deadline is not None and time.perf_counter() > deadline:
+                return j
             for i in range(len(res.t)):
                 row = [res.t[i], *res.X[i]]
                 row += list(lam[i]) if i < len(lam) else [float("nan")] * problem.m
                 row += [E[i], res.W[i], err[i], *pos[i], *vel[i]]
                 w.writerow([str(j)] + [f"{v:.17g}" for v in row])
+    return len(members)
 
 
 def _plotted(spec, problem, members):
@@ -85,12 +104,19 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     problem, X0 = state["problem"], state["members"]
     head = f"{spec.name}: an ensemble of {len(X0)} initial states ({spec.method}, t_end = {spec.t_end:g})"
 
+    from ..limits import stage_seconds
+    limit = stage_seconds()                      # --time-limit: the whole stage, integration, drift and CSV
+    deadline = time.perf_counter() + limit
+
     def compute():
         progress.log(f"simulating {head}")
-        ens = integrate_ensemble(problem, spec, X0, progress=progress.bar(spec.name))
+        ens = integrate_ensemble(problem, spec, X0, progress=progress.bar(spec.name), wall_seconds=limit)
         series = []
         with np.errstate(all="ignore"):
             for res in ens.members:
+                if time.perf_counter() > deadline:
+                    series.append(_out_of_time(problem, res, limit, "measuring its drift"))
+                    continue
                 drift, E, err = energy_drift(problem, res)
                 cd, pos, vel = constraint_drift(problem, res)
                 lam = multipliers_along(problem, res)
@@ -106,7 +132,9 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     series = [tuple(d[k] for k in ("E", "err", "pos", "vel", "lam", "drift", "cd")) for d in data["series"]]
     figures = []
     rel_csv = f"simulations/{spec.name}.csv"
-    _write_csv(staging / rel_csv, problem, ens.members, [s[:5] for s in series])
+    written = _write_csv(staging / rel_csv, problem, ens.members, [s[:5] for s in series], deadline=deadline)
+    for res in ens.members[written:]:           # past the limit while writing: the rows not written are said
+        _out_of_time(problem, res, limit, "writing its rows of the CSV")
     rec = ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note)
     t_fig = time.perf_counter()
     if ctx.draw:

@@ -16,10 +16,12 @@ class ScipySolver(Solver):
     """Steps scipy's own OdeSolver; its dense output gives the samples between steps."""
     scipy_name = None
 
-    def __init__(self, system, t0, y0, t_bound, rtol=1e-9, atol=1e-11, max_step=None, **options):
+    def __init__(self, system, t0, y0, t_bound, rtol=1e-9, atol=1e-11, max_step=None, first_step=None, **options):
         super().__init__(system, t0, y0, t_bound, **options)
         cls = getattr(integrate, self.scipy_name)
         kw = {"rtol": rtol, "atol": atol, "max_step": np.inf if max_step is None else max_step}
+        if first_step is not None and 0 < first_step <= t_bound - t0:
+            kw["first_step"] = first_step          # a restart goes on at the step size reached
         if self.scipy_name in _IMPLICIT and system.stabilize != "baumgarte":
             kw["jac"] = system.jac
         self._s = cls(system.F, t0, self.y, t_bound, **kw)
@@ -30,6 +32,10 @@ class ScipySolver(Solver):
             return f"{self.scipy_name} stopped at t = {self._s.t:.6g}: {msg}"
         self.t, self.y = float(self._s.t), np.array(self._s.y)
         return None
+
+    @property
+    def step_size(self):
+        return self._s.step_size
 
     def reset_state(self, y):
         """Continue from a corrected state y at the same t. The explicit Runge–Kutta methods keep

@@ -222,17 +222,26 @@ class SimSystem:
         out[:-1] = project_state(self.problem, t, y[:-1])
         return out
 
-    def domain_violation(self, t, x):
-        """None, or a message naming the expression that left its domain."""
+    def domain_violation(self, t, x, step=False):
+        """None, or a message naming the expression that left its domain. With ``step`` (the state
+        after each accepted step of one motion, in order) it also finds a denominator that changed
+        sign since the previous step: a step that went through a pole (a fixed step jumps over the
+        point where it is 0)."""
         if self._domain_f is None:
             return None
-        vals = np.atleast_1d(self._domain_f(t, x))
+        vals = np.atleast_1d(np.asarray(self._domain_f(t, x), dtype=float))
+        previous = getattr(self, "_domain_last", None) if step else None
+        if step:
+            self._domain_last = (float(t), vals)
         from ..expr import to_text
-        for (e, kind), v in zip(self._domain, vals):
+        for i, ((e, kind), v) in enumerate(zip(self._domain, vals)):
             if not np.isfinite(v):
                 return f"left the domain of the equations: {to_text(e)} is not finite"
             if kind == "nonzero" and abs(v) < 1e-8:
                 return f"left the domain of the equations: {to_text(e)} = {v:.3g} -> 0 (a denominator)"
+            if kind == "nonzero" and previous is not None and previous[0] < t and v * previous[1][i] < 0:
+                return (f"stepped through a pole of the equations: the denominator {to_text(e)} went from "
+                        f"{previous[1][i]:.3g} at t = {previous[0]:.6g} to {v:.3g} (it is 0 in between)")
             if kind == "positive" and v <= 0:
                 return f"left the domain of the equations: {to_text(e)} = {v:.3g} <= 0 (under a root)"
         return None

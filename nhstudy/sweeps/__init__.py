@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..limits import capped_seconds
 from .engine import dask_available, run_chunks
 from .spec import EquilibriumSweep, MonteCarloSweep, parse_sweeps
 
@@ -118,7 +119,7 @@ def _equilibrium(ctx, sweep, key, folder, workers, scheduler, stop_after):
     family_values = list(axes[sweep.family_axis]) if sweep.family_axis is not None else None
     shared = {"key": key, "model": ctx.model, "equations": ctx.derivation.primary, "spec": spec,
               "parameters": dict(ctx.model.parameter_values), "runtime": tuple(k for k, _ in params),
-              "family_axis": sweep.family_axis, "family_values": family_values, "time_limit": sweep.time_limit}
+              "family_axis": sweep.family_axis, "family_values": family_values, "time_limit": capped_seconds(sweep.time_limit)}
     chunks = [{"rows": rows[i:i + ROWS_PER_CHUNK]} for i in range(0, len(rows), ROWS_PER_CHUNK)]
     from .work import equilibrium_chunk
     results, engine = run_chunks(equilibrium_chunk, chunks, shared, key=key, checkpoint=folder, workers=workers,
@@ -171,7 +172,7 @@ def _montecarlo(ctx, sweep, key, folder, workers, scheduler, stop_after):
     shared = {"key": key, "equations": ctx.derivation.primary, "parameters": {**ctx.model.parameter_values,
                                                                               **sim.parameters},
               "simulation": sim, "vary": sweep.vary, "records": tuple(records), "seed": seed,
-              "time_limit": sweep.time_limit}
+              "time_limit": capped_seconds(sweep.time_limit)}      # per point, never past --time-limit
     indices = list(range(sweep.samples))
     chunks = [{"indices": indices[i:i + SAMPLES_PER_CHUNK]} for i in range(0, len(indices), SAMPLES_PER_CHUNK)]
     from .work import montecarlo_chunk

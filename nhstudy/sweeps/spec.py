@@ -11,7 +11,8 @@
       vary: {dot(gamma): {uniform: [-8, 8]}, alpha: {normal: [0, 0.01]}}
       record: {reversed: "final(w_body_z) * initial(w_body_z) < 0", t_first: "first_zero(w_body_z)"}
       t_end: 20                     # optional: shorter runs than the simulation's own
-    time_limit: 60                  # optional, seconds per grid point or sample (default 120)
+    time_limit: 60                  # optional, seconds per grid point or sample (default 120, at most a day;
+                                    # never more than --time-limit)
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from dataclasses import dataclass, field
 
 from ..errors import did_you_mean
 from ..expr import ExprError
+from ..limits import MAX_STAGE_SECONDS
 from .records import parse_record
 
 __all__ = ["EquilibriumSweep", "MonteCarloSweep", "parse_sweeps", "MAX_GRID_POINTS", "MAX_SAMPLES"]
@@ -106,8 +108,9 @@ def parse_sweeps(raw, P, data, model, equilibria: dict, simulations: dict) -> tu
                          "Carlo over initial states)", raw, i)
             continue
         limit = item.get("time_limit", DEFAULT_TIME_LIMIT)
-        if not _number(limit) or limit <= 0:
-            P.add(f"{where}.time_limit", f"found {limit!r}; expected a positive number of seconds", item,
+        if not _number(limit) or not 0 < limit <= MAX_STAGE_SECONDS:
+            P.add(f"{where}.time_limit", f"found {limit!r}; expected a positive number of seconds, at most "
+                                         f"{MAX_STAGE_SECONDS:g} (each point is also held to --time-limit)", item,
                   "time_limit")
             limit = DEFAULT_TIME_LIMIT
         if kinds[0] == "equilibrium":

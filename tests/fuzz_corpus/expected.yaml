@@ -1,6 +1,7 @@
 # file: {command: validate | derive | run, exit: status, says: [words the output must contain]}
 # run: with --format json --quiet --time-limit (time_limit, default 20) into a fresh folder, or
-# into what `out:` makes (a dangling symbolic link, a regular file, a folder under a read-only parent).
+# into what `out:` makes (a dangling symbolic link, a regular file, a folder under a read-only parent,
+# `.` (dot: the corpus folder, which holds the study), /proc/x (proc)).
 # generate: an input made by the test instead of kept here (too large to keep).
 
 # -- tracebacks instead of exit 2 -------------------------------------------------------------------
@@ -63,7 +64,44 @@ abs_potential_run.yaml: {command: run, exit: 0, says: []}
 
 # -- systems used by the studies above ----------------------------------------------------------------
 systems/tiny.yaml: {command: validate, exit: 0, says: ["ok:"]}
-systems/redundant.yaml: {command: validate, exit: 0, says: ["ok:"]}
+systems/redundant.yaml: {command: validate, exit: 2, says: ["redundant.yaml:8: constraints.nonholonomic[1]", "the constraint rows are dependent everywhere (rank 1 of 2: c1, c2)"]}
 systems/quartic.yaml: {command: validate, exit: 0, says: ["ok:"]}
 systems/stiff.yaml: {command: validate, exit: 0, says: ["ok:"]}
 systems/abs_potential.yaml: {command: derive, exit: 0, says: ["sign(x)"]}
+
+# -- limits: blow-ups, claims on failed runs, unbounded time ---------------------------------------------
+pole_nhrattle.yaml: {command: run, exit: 1, says: ["FAILED", "simulation:s (measured 1.11, limit 5)"]}
+claim_on_failed_simulation.yaml: {command: run, exit: 1, says: ["claim:final x", "must_hold claim is undetermined", "failed at t = 1.11072 of 5"]}
+sweep_time_limit_1e308.yaml: {command: validate, exit: 2, says: ["sweeps[0].time_limit: found 1e+308", "at most 86400"]}
+systems/pole.yaml: {command: validate, exit: 0, says: ["ok:"]}
+
+# -- outdir: output folders that are not nhstudy's (--out ., /proc) ----------------------------------
+out_dot.yaml: {command: run, out: dot, exit: 2, says: ["out_dot.yaml', which this run reads", "give a folder of its own", "nothing was run"]}
+out_proc.yaml: {command: run, out: proc, exit: 2, says: ["--out /proc/x: ", "its parent '/proc'", "nothing was run"]}
+
+# -- model: singular saddle-point matrices, complex eliminations, surrogates, huge inertias ------------
+systems/singular_on_subset.yaml: {command: derive, exit: 0, says: ["lambda_c = 0", "ddot(x) = 0", "ddot(e) = -dot(e)**2/e"]}
+singular_on_subset_initial.yaml: {command: run, exit: 2, says: ["singular_on_subset_initial.yaml:6: simulations[0].initial", "no inertia along dot(e)", "nothing was run"]}
+singular_on_subset_run.yaml: {command: run, exit: 0, says: []}
+dependent_rows_position.yaml: {command: derive, exit: 2, says: ["dependent_rows_position.yaml:7: constraints.nonholonomic[1]", "the constraint rows are dependent at every sampled state (rank 1 of 2: c1, c2)", "remove a redundant constraint"]}
+systems/inconsistent_rows.yaml: {command: derive, exit: 2, says: ["inconsistent_rows.yaml:7: constraints.nonholonomic[1]", "the constraints c1, c2 contradict each other everywhere"]}
+inconsistent_rows_study.yaml: {command: validate, exit: 2, says: ["inconsistent_rows.yaml:7: constraints.nonholonomic[1]", "contradict each other"]}
+singular_mass_five.yaml: {command: derive, exit: 2, says: ["singular_mass_five.yaml:5: kinetic", "the mass matrix is singular everywhere (no inertia along dot(x) - dot(y))"]}
+systems/velocity_without_inertia.yaml: {command: derive, exit: 0, says: ["lambda_c = 0", "ddot(x) = -x", "ddot(y) = -x"]}
+velocity_without_inertia_run.yaml: {command: run, exit: 0, says: []}
+elimination_complex_roots.yaml: {command: derive, exit: 0, says: ["eliminated:  y = ", "ddot(x) = 0"]}
+elimination_casus_irreducibilis.yaml: {command: validate, exit: 2, says: ["constraints.holonomic[0].eliminate", "has 3 real solution(s) for 'y'", "through complex numbers"]}
+surrogate_title.yaml: {command: derive, exit: 2, says: ["surrogate_title.yaml:2", "the surrogate U+D800"]}
+surrogate_title_study.yaml: {command: run, exit: 2, says: ["surrogate_title_study.yaml:1", "the surrogate U+D800", "nothing was run"]}
+inertia_huge_first.yaml: {command: validate, exit: 2, says: ["bodies.coin.inertia: violates the triangle inequality", "1, 1, 1e+308"]}
+inertia_huge_second.yaml: {command: validate, exit: 2, says: ["bodies.coin.inertia: violates the triangle inequality", "1, 1, 1e+308"]}
+inertia_overflow.yaml: {command: validate, exit: 2, says: ["bodies.coin.inertia: is not finite at the parameter values"]}
+
+# -- grading (assignments and submissions; grade: the file is the submission, graded against
+# `assignment:`, a bundled name or a file here, with --format html,json,gradescope --workers 1) ------
+grading_system_null.yaml: {command: validate, exit: 2, says: ["grading_system_null.yaml:2: system: found null (the key is empty)"]}
+grading_submission_for_null_system.yaml: {command: grade, assignment: grading_system_null.yaml, exit: 2, says: ["grading_system_null.yaml:2: system: found null", "nothing was run"]}
+grading_variant_grid_1e608.yaml: {command: validate, exit: 2, says: ["grading_variant_grid_1e608.yaml:4: variants.parameters.m", "gives more than 1.0e+308 values; expected at most 1000"]}
+grading_equilibria_not_a_list.yaml: {command: validate, exit: 2, says: ["grading_equilibria_not_a_list.yaml:3: equilibria"]}
+grading_linked_submission: {generate: symlink_to_outside, command: grade, assignment: knife_edge, exit: 0, says: ["the file is a symbolic link (not followed)"]}
+grading_huge_submission: {generate: sparse_5gb, command: grade, assignment: knife_edge, exit: 0, says: ["huge: the file is too large"]}
