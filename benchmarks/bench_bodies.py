@@ -7,7 +7,7 @@ For each system file (systems/<name>.yaml), in one run:
   * derive+compile, cold (NHSTUDY_NO_CACHE=1, a fresh process): nhstudy load_system, derive
     (Lagrange-d'Alembert) and compile, each timed;
   * the same model with KanesMethod (a fresh process): frames and points from nhstudy's own
-    ``nhstudy.bodies.kinematics.Tree`` (the same kinematic description; built untimed), then, timed:
+    ``nhstudy.input.bodies.kinematics.Tree`` (the same kinematic description; built untimed), then, timed:
     point velocities, RigidBody objects, gravity, KanesMethod with u_i = q_i', the rolling rows as
     velocity constraints with dependent speeds, the bicycle's front-contact height as a
     configuration constraint (pitch dependent; its time derivative among the velocity constraints)
@@ -109,7 +109,7 @@ def reduced(model):
 def plain_elimination(model):
     """{z: solution, dot(z): its time derivative} in nhstudy's plain symbols (q' = dot(q))."""
     import sympy as sp
-    from nhstudy.expr import sym, vel
+    from nhstudy.input.expr import sym, vel
     coords, elim, _ = reduced(model)
     subs = {}
     for name, sol in elim.items():
@@ -122,7 +122,7 @@ def plain_elimination(model):
 def plain_rate(expr, coords):
     """d/dt of an expression of the coordinates (no explicit t), with q' = dot(q)."""
     import sympy as sp
-    from nhstudy.expr import sym, vel
+    from nhstudy.input.expr import sym, vel
     return sum((sp.diff(expr, sym(c)) * vel(c) for c in coords), sp.Integer(0))
 
 
@@ -133,7 +133,7 @@ def random_states(name, model, count, rng):
     and the dependent speeds from the velocity constraints (linear in the speeds)."""
     import sympy as sp
     from scipy.optimize import brentq
-    from nhstudy.expr import sym, vel
+    from nhstudy.input.expr import sym, vel
     coords, _, kept = reduced(model)
     choice = CHOICES[name]
     values = {sym(k): sp.Float(v) for k, v in model.parameter_values.items()}
@@ -248,7 +248,7 @@ def kane_model(name, model, tree):
     """KanesMethod of ``model`` on ``tree`` (frames and points): returns (kane, q, u by name)."""
     import sympy as sp
     import sympy.physics.mechanics as me
-    from nhstudy.expr import sym, vel
+    from nhstudy.input.expr import sym, vel
     coords, elim, kept = reduced(model)
     choice = CHOICES[name]
     spec = model.body_spec
@@ -315,8 +315,8 @@ def kane_side(name, states, timeout, result):
         _preimport()
         import sympy as sp
         import nhstudy
-        from nhstudy.bodies.kinematics import Tree
-        from nhstudy.expr import sym
+        from nhstudy.input.bodies.kinematics import Tree
+        from nhstudy.input.expr import sym
         model = nhstudy.load_system(system_path(name))          # untimed: the model, not its equations
         t0 = time.perf_counter()
         tree = Tree(model.body_spec, model.coordinates)          # untimed: the shared kinematic description
@@ -595,7 +595,7 @@ def render(rows, args) -> str:
         "",
         "Both sides share the kinematics (the Tree) and the constraint rows generated from the system file:",
         "the agreement checks the equations of motion and their numerical solution, not the contact",
-        "geometry (tests/test_bodies.py checks contact points by brute force and the bicycle against",
+        "geometry (tests/input/test_bodies.py checks contact points by brute force and the bicycle against",
         "Meijaard et al.'s Table 2). The rattleback's z is eliminated on both sides (its solution and rate",
         "substituted in the mass centre's velocity); the Chaplygin ball's contact height is identically zero",
         "(no constraint); the bicycle keeps the front-contact height as KanesMethod's configuration",

@@ -38,7 +38,7 @@ def main(argv=None):
     from scipy.integrate import solve_ivp
 
     from nhstudy.simulate import integrate
-    from nhstudy.study import SimulationSpec
+    from nhstudy.study.load import SimulationSpec
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10)
     ap.add_argument("--repeat", type=int, default=3)

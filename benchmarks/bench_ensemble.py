@@ -53,7 +53,7 @@ def run_case(case, members, repeat):
     from nhstudy.cache import cached_compile
     from nhstudy.simulate import integrate
     from nhstudy.simulate.ensemble import integrate_ensemble, member_initial_states
-    from nhstudy.study import SimulationSpec
+    from nhstudy.study.load import SimulationSpec
     name, fixed, (key, lo, hi), t_end, method, rtol, atol, samples = case
     eq = derive(load_system(name), ["lagrange_dalembert"]).primary
     problem = cached_compile(eq)

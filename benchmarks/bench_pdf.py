@@ -31,7 +31,7 @@ sys.path.insert(0, os.environ["NHSTUDY_ROOT"])
 t0, c0 = time.perf_counter(), time.process_time()
 kind, arg = sys.argv[1], sys.argv[2]
 if kind == "cli":
-    from nhstudy.cli import main
+    from nhstudy.cli.commands import main
     try:
         main(json.loads(arg), standalone_mode=False)
     except SystemExit as exc:

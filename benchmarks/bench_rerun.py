@@ -5,7 +5,7 @@
 Each run is a new `nhstudy run` process (what a user waits for, imports included) on a fresh
 temporary cache: cold (nothing cached), warm with only the stage cache (NHSTUDY_REPLAY=0: every
 stage result looked up on its own, the libraries imported and the study validated), and warm
-replayed (nhstudy.cache.replay: the stored output folder). Ratios are against the cold run.
+replayed (nhstudy.pipeline.replay: the stored output folder). Ratios are against the cold run.
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ from pathlib import Path
 
 def _run(study, out, fmt, env):
     t0 = time.perf_counter()
-    done = subprocess.run([sys.executable, "-c", "from nhstudy.cli import main; main()", "run", "--quiet",
+    done = subprocess.run([sys.executable, "-c", "from nhstudy.cli.commands import main; main()", "run", "--quiet",
                            "--format", fmt, "--out", str(out), study], env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     if done.returncode not in (0, 1):

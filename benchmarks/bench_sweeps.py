@@ -33,9 +33,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import nhstudy  # noqa: E402
-from nhstudy.context import StudyContext  # noqa: E402
+from nhstudy.core.context import StudyContext  # noqa: E402
 from nhstudy.equilibria.run import _specs, solve_entry  # noqa: E402
-from nhstudy.study import load_study  # noqa: E402
+from nhstudy.study.load import load_study  # noqa: E402
 from nhstudy.sweeps import run as run_sweeps  # noqa: E402
 
 

@@ -18,9 +18,9 @@ DEFAULT = ["knife_edge", "rolling_disk", "cart_pendulum", "pseudo_rigid_disc"]
 
 def time_study(ref):
     from nhstudy import claims
-    from nhstudy.context import StudyContext
+    from nhstudy.core.context import StudyContext
     from nhstudy.derive import derive
-    from nhstudy.study import load_study
+    from nhstudy.study.load import load_study
     study = load_study(ROOT / "studies" / f"{ref}.yaml" if "/" not in ref else ref)
     der = derive(study.model, study.formulations)
     ctx = StudyContext(study=study, model=study.model, derivation=der)

@@ -19,8 +19,8 @@ DEFAULT = ["pseudo_rigid_disc", "rolling_coin", "rolling_disk", "knife_edge"]
 def time_study(ref):
     from nhstudy.derive import derive
     from nhstudy.equilibria import solve_entry, validate
-    from nhstudy.errors import Document, Problems
-    from nhstudy.study import load_study
+    from nhstudy.core.errors import Document, Problems
+    from nhstudy.study.load import load_study
     study = load_study(ROOT / "studies" / f"{ref}.yaml" if "/" not in ref else ref)
     eqs = derive(study.model, ["lagrange_dalembert"]).primary
     P = Problems(Document(Path(study.path), study.equilibria, {}))

@@ -8,8 +8,8 @@ import types as _types
 
 __version__ = "0.1.0"
 
-_PUBLIC = {"load_system": "model", "Model": "model", "derive": "derive", "Equations": "derive",
-           "InputError": "errors", "NHStudyError": "errors", "Problem": "errors", "compile": "numeric",
+_PUBLIC = {"load_system": "input.model", "Model": "input.model", "derive": "derive", "Equations": "derive",
+           "InputError": "core.errors", "NHStudyError": "core.errors", "Problem": "core.errors", "compile": "numeric",
            "NumericProblem": "numeric", "SingularSystemError": "numeric", "grade": "grading",
            "load_assignment": "grading"}
 

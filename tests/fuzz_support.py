@@ -18,7 +18,7 @@ import yaml
 from click.testing import CliRunner
 from hypothesis import strategies as st
 
-from nhstudy.cli import main
+from nhstudy.cli.commands import main
 
 ROOT = Path(__file__).resolve().parent.parent
 CORPUS = ROOT / "tests" / "fuzz_corpus"

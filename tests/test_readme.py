@@ -1,7 +1,7 @@
 """The README's study example is a valid study (its claims and equilibria included)."""
 import pathlib
 
-from nhstudy.study import load_study
+from nhstudy.study.load import load_study
 
 README = pathlib.Path(__file__).resolve().parent.parent / "README.md"
 

@@ -35,7 +35,7 @@ __all__ = ["cache_dir", "cached_derive", "cached_compile", "cached_result", "loo
            "enabled", "code_fingerprint", "timed_out", "FORMAT", "check_limit", "keep_within_limit"]
 
 # the code a cached result depends on: a change to any of these files invalidates every entry
-_CODE = ("expr.py", "model.py", "bodies", "derive", "numeric", "cache")
+_CODE = ("input", "derive", "numeric", "cache")
 
 
 def enabled() -> bool:
@@ -69,7 +69,7 @@ def code_fingerprint(code=_CODE) -> str:
 
 
 def _inputs(kind: str, **fields) -> dict:
-    import sympy as sp       # here, not at import: the command line starts without it (nhstudy.cache.replay)
+    import sympy as sp       # here, not at import: the command line starts without it (nhstudy.pipeline.replay)
     return {"kind": kind, "format": FORMAT, "nhstudy": __version__, "code": code_fingerprint(),
             "sympy": sp.__version__, **fields}
 

@@ -28,7 +28,7 @@ import re
 import numpy as np
 import sympy as sp
 
-from ..expr import FUNCTIONS, sym
+from ..input.expr import FUNCTIONS, sym
 
 __all__ = ["encode", "decode", "CodecError", "Unstorable", "MAX_NODES", "DECODE_ERRORS"]
 

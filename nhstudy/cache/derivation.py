@@ -17,7 +17,7 @@ import dataclasses
 import sympy as sp
 
 from ..derive.equations import Equations
-from ..expr import TIME, sym, vel
+from ..input.expr import TIME, sym, vel
 from .codec import CodecError, decode, encode
 
 __all__ = ["derivation_payload", "derivation_from_payload"]

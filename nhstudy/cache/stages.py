@@ -186,9 +186,9 @@ _FIGURE_FILE = re.compile(r"^figures/[A-Za-z0-9_][A-Za-z0-9_.\-]{0,150}\.(svg|pn
 def _write_figures(got, out_dir: Path) -> None:
     """Write stored figure files into ``out_dir``: only names of the form figures/NAME.svg|png (a
     stored entry never names a file outside the report's figures folder), an SVG as the allow-list
-    of nhstudy.svgsafe keeps it (a stored figure is data: no script or outside reference is
+    of nhstudy.core.svgsafe keeps it (a stored figure is data: no script or outside reference is
     written back, whatever the entry holds); ValueError for an entry that is neither."""
-    from ..svgsafe import clean_svg
+    from ..core.svgsafe import clean_svg
     files = got.get("files") if isinstance(got, dict) else None
     if not isinstance(files, dict) or not isinstance(got.get("records"), list):
         raise ValueError("a figure entry without its records and files")

@@ -137,7 +137,7 @@ def max_bytes() -> int:
     try:
         return parse_size(raw)
     except ValueError as exc:
-        from ..errors import InputError, Problem
+        from ..core.errors import InputError, Problem
         raise InputError([Problem("NHSTUDY_CACHE_MAX", "", f"{exc} (units: {', '.join(sorted(set(_UNITS) - {''}))};"
                                   f" or unset it for the default, 2GiB)")]) from None
 

@@ -42,9 +42,9 @@ import time
 from pathlib import Path
 
 
-from ..derive.budget import StageTimeout, stage_seconds, time_limit
-from ..errors import Document, InputError, Problems, brief, did_you_mean
-from ..expr import ExprError, parse, sym
+from ..input.budget import StageTimeout, stage_seconds, time_limit
+from ..core.errors import Document, InputError, Problems, brief, did_you_mean
+from ..input.expr import ExprError, parse, sym
 from . import (bracket, branches, flow, hamilton_jacobi, identity, integral, matrix, parity, rate, reading,
                solution, spectrum, stability, trajectory, value)
 from .env import Env
@@ -82,7 +82,7 @@ def _load_model(container, P):
     if not isinstance(ref, str):
         return None
     try:
-        from ..model import load_system, resolve_system
+        from ..input.model import load_system, resolve_system
         path = resolve_system(ref, relative_to=Path(P.doc.path).parent)
         model = load_system(path)
         params = container.get("parameters")

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ..expr import sym
+from ..input.expr import sym
 
 __all__ = ["Condition", "Branch", "Continuation", "parse_branch", "parts", "describe_continuation", "SIGNS"]
 
@@ -123,7 +123,7 @@ def parse_branch(ck):
     elif isinstance(raw, dict) and raw:
         for k, v in raw.items():
             if v not in SIGNS:
-                from ..errors import did_you_mean
+                from ..core.errors import did_you_mean
                 ck.P.add(f"{where}.{k}", f"found {v!r}; expected one of {', '.join(SIGNS)}"
                          + did_you_mean(str(v), SIGNS), raw, k)
                 conds.append(None)

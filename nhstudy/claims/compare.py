@@ -13,7 +13,7 @@ import numpy as np
 import sympy as sp
 
 from ..derive.common import tidy
-from ..expr import ExprError, to_text
+from ..input.expr import ExprError, to_text
 from .env import DEFAULT_RTOL, NUMERIC_SAMPLES
 
 __all__ = ["simplify_difference", "text", "relative", "generic_points", "evaluate_at", "decide",

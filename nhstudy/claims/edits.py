@@ -1,7 +1,7 @@
 """How far a repaired reading is from the printed claim: one small edit, or more.
 
 A typo repair (a claim's ``reading:``) is accepted only when it is small, measured on the parsed
-expressions (sympy's canonical form of nhstudy.expr, so spacing, parentheses and the order of
+expressions (sympy's canonical form of nhstudy.input.expr, so spacing, parentheses and the order of
 terms or factors do not count):
 
     sign     one subexpression negated: a term, a factor or the whole (a + b -> a - b, -x -> x)
@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..expr import to_text
+from ..input.expr import to_text
 
 __all__ = ["Edit", "one_edit", "spec_edits", "describe", "MAX_SEARCH_NODES"]
 

@@ -9,7 +9,7 @@ import numpy as np
 import sympy as sp
 
 from ..derive.common import elimination_subs, tidy
-from ..expr import TIME, sym
+from ..input.expr import TIME, sym
 from ..simulate.system import random_admissible_states
 from .spec import Names
 
@@ -68,7 +68,7 @@ class Env:
                 self._cache["acc"] = None
             else:
                 from ..derive import calculate_accelerations
-                from ..derive.budget import BudgetExceeded, time_limit
+                from ..input.budget import BudgetExceeded, time_limit
                 try:
                     with time_limit(30.0, "the closed-form accelerations"):
                         self._cache["acc"] = calculate_accelerations(eq)

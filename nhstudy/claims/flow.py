@@ -20,7 +20,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..derive.hamiltonian import momentum_symbols
-from ..expr import sym, vel
+from ..input.expr import sym, vel
 from .compare import compare, text
 from .spec import IDENT_RE, momentum_name
 
@@ -47,7 +47,7 @@ def parse(ck):
         for k, v in raw.items():
             c = str(k)[4:-1] if isinstance(k, str) and k.startswith("dot(") and k.endswith(")") else None
             if c is None or (coords is not None and c not in coords):
-                from ..errors import did_you_mean
+                from ..core.errors import did_you_mean
                 keys = [f"dot({q})" for q in coords] if coords is not None else []
                 ck.P.add(f"{ck.where}.{KEY}.{k}", f"'{k}' is not the velocity of a coordinate"
                          + did_you_mean(str(k), keys) + (f"; expected one of {', '.join(keys)}" if keys else ""),

@@ -18,7 +18,7 @@ import numpy as np
 import sympy as sp
 
 from ..derive.hamiltonian import momentum_symbols
-from ..expr import TIME
+from ..input.expr import TIME
 from .compare import compare, evaluate_at, generic_points, relative, text
 from .env import DEFAULT_RTOL, NUMERIC_SAMPLES
 from .spec import momentum_name

@@ -25,7 +25,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..derive.hamiltonian import momentum_symbols
-from ..expr import sym
+from ..input.expr import sym
 from .compare import compare
 from .spec import momentum_name, multiplier_name
 
@@ -107,7 +107,7 @@ def parse(ck):
         out = {}
         for k, v in raw.items():
             if keys is not None and k not in keys:
-                from ..errors import did_you_mean
+                from ..core.errors import did_you_mean
                 ck.P.add(f"{where}.{k}", f"'{k}' is not an entry of {target}" + did_you_mean(str(k), keys)
                          + f"; the entries are {', '.join(keys)}", raw, k)
                 continue

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from ..expr import is_velocity
+from ..input.expr import is_velocity
 from .compare import evaluate_at, generic_points
 
 __all__ = ["rate_parity_evidence"]

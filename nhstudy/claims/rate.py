@@ -96,7 +96,7 @@ def check_rate(f, claimed, env, assume, tol=None):
     if verdict == "refuted":
         if diff is None:
             # numeric only: give the claim minus the tool's rate written with the accelerations named
-            from ..expr import acc as acc_sym
+            from ..input.expr import acc as acc_sym
             named = time_derivative(fe, eq.q, eq.u, [acc_sym(q.name) for q in eq.q])
             diff, _ = simplify_difference(env.on_distribution(ce - named))
             rec["detail"] += "; difference written with the accelerations ddot(q) of the tool's equations"

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from ..expr import TIME, sym
+from ..input.expr import TIME, sym
 from .compare import decide, relative, simplify_difference, text
 from .env import DEFAULT_RTOL, NUMERIC_SAMPLES
 
@@ -42,7 +42,7 @@ def parse(ck):
     out = {}
     for c, v in raw.items():
         if names is not None and c not in names.coordinates:
-            from ..errors import did_you_mean
+            from ..core.errors import did_you_mean
             ck.P.add(f"{ck.where}.{KEY}.{c}", f"'{c}' is not a coordinate{did_you_mean(str(c), names.coordinates)}; "
                                              f"expected one of {', '.join(names.coordinates)}", raw, c)
             continue
@@ -128,7 +128,7 @@ def check(spec, env, assume):
     rec = {"verdict": verdict, "method": method, "measured": measured, "tol": rtol, "samples": used,
            "detail": "; ".join(notes + [detail])}
     if verdict == "refuted":
-        from ..expr import acc as acc_sym
+        from ..input.expr import acc as acc_sym
         named = [a - acc_sym(q.name) for a, q in zip(second, eq.q)]
         rec["difference"] = {**{f"constraint {i}": text(simplify_difference(c)[0]) for i, c in enumerate(cons)},
                              **{f"ddot({q.name})": text(simplify_difference(d)[0]) for q, d in zip(eq.q, named)}}

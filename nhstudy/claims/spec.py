@@ -13,9 +13,9 @@ import re
 
 import sympy as sp
 
-from ..derive.budget import MAX_SUBSTITUTED_NODES, reaches_itself, substituted_sizes
-from ..errors import did_you_mean
-from ..expr import ExprError, is_velocity, parse, sym, velocity_of
+from ..input.budget import MAX_SUBSTITUTED_NODES, reaches_itself, substituted_sizes
+from ..core.errors import did_you_mean
+from ..input.expr import ExprError, is_velocity, parse, sym, velocity_of
 
 __all__ = ["Names", "Checker", "COMMON_KEYS", "IDENT_RE", "definitions_of", "parse_definitions",
            "momentum_name", "multiplier_name"]

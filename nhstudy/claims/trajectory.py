@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import did_you_mean
+from ..core.errors import did_you_mean
 
 __all__ = ["KEY", "FIELDS", "parse", "check", "first_sign_change", "incomplete"]
 
@@ -95,8 +95,8 @@ def _parse_match(ck):
         return None
     from pathlib import Path
 
-    from ..errors import InputError
-    from ..model import load_system, resolve_system
+    from ..core.errors import InputError
+    from ..input.model import load_system, resolve_system
     ref = raw["system"]
     if not isinstance(ref, str):
         ck.P.add(f"{where}.system", f"found {ref!r}; expected a system file or a bundled system's name", raw, "system")
@@ -251,7 +251,7 @@ def _matches(spec, env, sim, result, problem, t):
     from ..cache import cached_compile, cached_derive
     from ..simulate import integrate
     from ..simulate.initial import initial_state
-    from ..study import SimulationSpec
+    from ..simulate.spec import SimulationSpec
     o = spec["other"]
     rec = sim.get("record") or {}
     der = cached_derive(o["model"], ["lagrange_dalembert"])

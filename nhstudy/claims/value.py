@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
-from ..expr import sym
+from ..input.expr import sym
 
 __all__ = ["KEY", "FIELDS", "parse", "check", "points_of", "no_record", "parse_at", "parse_range", "EQUILIBRIUM"]
 
@@ -42,7 +42,7 @@ def parse_at(ck, key="at"):
         ck.add(key, f"found {at!r}; expected the name of an equilibrium of the study")
         return None
     if ck.names is not None and at not in ck.names.equilibria and at not in getattr(ck.names, "sweeps", ()):
-        from ..errors import did_you_mean
+        from ..core.errors import did_you_mean
         known = ck.names.equilibria
         ck.add(key, f"'{at}' is not an equilibrium of this study{did_you_mean(at, known)}; the study's equilibria "
                     f"are {', '.join(known) or '(none)'}")

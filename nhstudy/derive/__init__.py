@@ -1,4 +1,8 @@
-"""Derivations: one pure function per formulation, each returning the shared :class:`Equations`."""
+"""Derivations: a Model in, one pure function per formulation out, each returning the shared
+:class:`Equations` (Lagrange–d'Alembert with multipliers, the manipulator form, the Hamiltonian
+with constraint forces, the nonholonomic bracket), with the constraints classified (the Frobenius
+test), the closed forms of the multipliers and accelerations, and the derivation as plain data
+(``record``). Analysis code depends only on Equations, never on which method made it."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -44,7 +48,7 @@ class Derivation:
 
 def classify_constraints(model) -> dict:
     """Kind and Frobenius verdict of each constraint, and of the nonholonomic set together."""
-    from ..expr import to_text
+    from ..input.expr import to_text
     red = reduce_model(model)
     out = {}
     for h in model.holonomic:
@@ -112,7 +116,7 @@ NUMERIC = "numeric: "
 def _numeric_bracket_status(model, why: str) -> str:
     """The status of a bracket evaluated numerically at the comparison states instead of derived
     symbolically (nhstudy.numeric.bracket), or why the bracket does not apply at all."""
-    from ..numeric.bracket import bracket_applicability
+    from .common import bracket_applicability
     if reason := bracket_applicability(reduce_model(model)):
         return f"not_applicable: {reason}"
     return (f"{NUMERIC}its vector field and brackets are evaluated at states from the metric, A and their "
@@ -138,7 +142,7 @@ def size_reason(name, eq) -> str | None:
     the operations in M and A), or None when they are within its sizes."""
     if name not in DEFAULT_MAX_OPS:
         return None
-    from .budget import ops
+    from ..input.budget import ops
     from .hamiltonian import coupled_block_size
     block = coupled_block_size(eq.mass_matrix)
     limit = DEFAULT_MAX_OPS[name]
@@ -162,8 +166,8 @@ def derive(model, formulations=None, time_budget: float | None = TIME_BUDGET) ->
     the others run under ``time_budget`` seconds each (default: the stage limit), and in the default
     set only while the equations are small enough for their closed forms. An optional formulation
     that fails or runs out of time is recorded in ``status``, never raised."""
-    from ..boundary import describe
-    from .budget import BudgetExceeded, input_stage, stage_seconds, time_limit
+    from ..core.boundary import describe
+    from ..input.budget import BudgetExceeded, input_stage, stage_seconds, time_limit
     names = list(formulations) if formulations else list(FORMULATIONS)
     unknown = [n for n in names if n not in FORMULATIONS]
     if unknown:

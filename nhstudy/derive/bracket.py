@@ -63,12 +63,12 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from ..expr import TIME, parse, to_text
-from .common import elimination_subs, parameter_subs, reduce_model, tidy
+from ..input.expr import TIME, parse, to_text
+from .common import bracket_applicability, elimination_subs, parameter_subs, reduce_model, tidy
+from .equations import NotApplicable
 from .equations import Equations
-from .regularity import onto_holonomic
-from .zero import numerically_zero
-from ..numeric.bracket import bracket_applicability
+from ..input.regularity import onto_holonomic
+from ..input.zero import numerically_zero
 
 __all__ = ["BracketStructure", "bracket_structure", "poisson_bracket", "nonholonomic_bracket",
            "jacobi_defect", "random_admissible_states", "calculate_bracket"]
@@ -227,7 +227,6 @@ def bracket_structure(model) -> BracketStructure:
 
 
 def _build(model) -> BracketStructure:
-    from . import NotApplicable
     red = reduce_model(model)
     q, u = red.q, red.u
     n = len(q)

@@ -31,7 +31,7 @@ def closed_form_gate(eq) -> str | None:
 
     Deterministic (sizes only), so that the same system always gets the same forms; the callers
     also run them under a time budget. Numeric code never needs them."""
-    from .budget import ops
+    from ..input.budget import ops
     from .hamiltonian import coupled_block_size
     if eq.n > CLOSED_FORM_MAX_DOF:
         return f"{eq.n} degrees of freedom (closed forms are formed up to {CLOSED_FORM_MAX_DOF})"

@@ -5,10 +5,13 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..expr import TIME, sym, vel
-from .budget import working_on
+from ..input.expr import TIME, sym, vel
+from ..input.budget import fast_ops, working_on  # noqa: F401 (fast_ops: the derivation's size gate)
+from ..input.calculus import (Calculus, _nodes_exceed, elimination_subs, parameter_subs,  # noqa: F401
+                             time_derivative)
 
-__all__ = ["Reduced", "reduce_model", "tidy", "time_derivative", "elimination_subs", "parameter_subs", "Calculus"]
+__all__ = ["Reduced", "reduce_model", "tidy", "time_derivative", "elimination_subs", "parameter_subs", "Calculus",
+           "bracket_applicability"]
 
 
 def _reduce_trig_squares(expr, f=sp.sin, g=sp.cos):
@@ -23,27 +26,8 @@ def _reduce_trig_squares(expr, f=sp.sin, g=sp.cos):
     return expr.replace(is_power, rewrite) if expr.has(f) else expr
 
 
-def _nodes_exceed(expr, limit) -> bool:
-    """True when the expression tree has more than ``limit`` nodes (stops counting there)."""
-    for k, _ in enumerate(sp.preorder_traversal(expr)):
-        if k >= limit:
-            return True
-    return False
-
-
 def _size(expr):
     return sp.count_ops(expr)
-
-
-def fast_ops(expr) -> int:
-    """The number of operations, counted in symengine (sympy's count_ops took ~30 ms on an 800-node
-    expression); its counting differs from sympy's in details (subtractions), so it gates sizes but
-    never picks between candidate forms."""
-    try:
-        import symengine as se
-        return int(se.count_ops(se.sympify(expr)))
-    except Exception:  # noqa: BLE001 - without symengine, or an object it cannot take
-        return int(sp.count_ops(expr))
 
 
 # rational expressions up to this many operations are cancelled (multivariate gcds: cancel took ~1 s
@@ -61,7 +45,7 @@ EXPANSION_CEILING = 100_000       # estimated terms past which nothing is multip
 
 def _affordable(expr, factor: int = 1) -> bool:
     """Whether multiplying out ``expr`` (``factor`` times over) stays under EXPANSION_CEILING terms."""
-    from .budget import expanded_terms
+    from ..input.budget import expanded_terms
     return expanded_terms(expr, EXPANSION_CEILING + 1) * factor <= EXPANSION_CEILING
 
 
@@ -120,84 +104,6 @@ def tidy(expr, limit: int = 400):
     return best
 
 
-def time_derivative(expr, q, u, ddq=None, t=TIME):
-    """d/dt of an expression of (q, u, t): q' = u, and u' = ddq (or left out when ddq is None).
-    Large expressions are differentiated in symengine (sympy's diff of a bicycle's constraint rows
-    took seconds each)."""
-    expr = sp.sympify(expr)
-    if _nodes_exceed(expr, 300):
-        calc = Calculus(expr.free_symbols | set(q) | set(u) | {t} | (set(ddq) if ddq is not None else set()))
-        e = calc.to(expr)
-        d = calc.diff(e, t)
-        for qi, ui in zip(q, u):
-            d += calc.diff(e, qi) * calc.to(ui)
-        if ddq is not None:
-            for ui, ai in zip(u, ddq):
-                d += calc.diff(e, ui) * calc.to(ai)
-        return calc.back(d)
-    d = sp.diff(expr, t)
-    for qi, ui in zip(q, u):
-        d += sp.diff(expr, qi) * ui
-    if ddq is not None:
-        for ui, ai in zip(u, ddq):
-            d += sp.diff(expr, ui) * ai
-    return d
-
-
-def elimination_subs(eliminated, q, u) -> dict:
-    """{coordinate: its expression, dot(coordinate): the expression's time derivative} for the
-    eliminated coordinates (``eliminated``: {name: expression of q and t}; q' = u)."""
-    subs = {}
-    for name, expr in eliminated.items():
-        subs[sym(name)] = expr
-        subs[vel(name)] = time_derivative(expr, q, u)
-    return subs
-
-
-def parameter_subs(model, parameters=None) -> dict:
-    """{parameter symbol: Float}: the model's values, overridden by ``parameters``."""
-    values = dict(model.parameter_values)
-    values.update(parameters or {})
-    return {sym(k): sp.Float(v) for k, v in values.items()}
-
-
-class Calculus:
-    """Differentiation and expansion in symengine (C++), results handed back as sympy expressions
-    with the original (real) symbols. sympy's ``diff`` of an expanded n-link Lagrangian took ~25 s at
-    n = 10; symengine does it in well under a second. Falls back to sympy without symengine."""
-
-    def __init__(self, symbols):
-        self._names = {s.name: s for s in symbols}
-        try:
-            import symengine as se
-        except ImportError:  # pragma: no cover
-            se = None
-        self.se = se
-
-    def to(self, expr):
-        return self.se.sympify(expr) if self.se is not None else sp.sympify(expr)
-
-    def back(self, expr):
-        """A symengine result as sympy, every symbol the real one of its name (nhstudy's names are all
-        real symbols, ``sym``; symengine hands back plain ones)."""
-        if self.se is None:  # pragma: no cover
-            return expr
-        e = sp.sympify(expr)
-        rename = {}
-        for s in e.free_symbols:
-            want = self._names.get(s.name) or sym(s.name)
-            if s != want:
-                rename[s] = want
-        return e.xreplace(rename) if rename else e
-
-    def diff(self, expr, var):
-        """d expr / d var on converted (``to``) objects."""
-        return expr.diff(self.to(var))
-
-    def expand(self, expr):
-        return self.se.expand(expr) if self.se is not None else sp.expand(expr)
-
-
 @dataclass(frozen=True)
 class Reduced:
     """The system written in the coordinates that remain after holonomic elimination."""
@@ -215,7 +121,7 @@ class Reduced:
     eliminated: dict
     parameters: tuple
     parameter_values: dict
-    elements: tuple = ()          # body-form mass elements in the coordinates q (nhstudy.bodies)
+    elements: tuple = ()          # body-form mass elements in the coordinates q (nhstudy.input.bodies)
     T_written: sp.Expr | None = None   # the part of T written out by hand (None: all of T)
 
     @property
@@ -251,7 +157,7 @@ def reduce_model(model) -> Reduced:
 
 def _work_on(label):
     """Name the current step for a time limit's message (replaces the previous one of this function)."""
-    from .budget import _work
+    from ..input.budget import _work
     if _work and _work[-1].startswith(_STEP):
         _work.pop()
     if label:
@@ -333,3 +239,16 @@ def _reduce_model(model) -> Reduced:
                    names=tuple(names), kinds=tuple(kinds), A=A, b=b, holonomic=holonomic,
                    eliminated=elim, parameters=tuple(p.symbol for p in model.parameters),
                    parameter_values=model.parameter_values, elements=elements, T_written=T_written)
+
+
+def bracket_applicability(red) -> str | None:
+    """Why the bracket of seed 002 does not apply to the reduced system, or None (shared by the
+    symbolic and the numeric bracket)."""
+    if red.L.has(TIME):
+        return ("the Lagrangian depends on time explicitly; the bracket formulation needs a "
+                "time-independent symplectic form")
+    if any(bi != 0 for bi in red.b):
+        bad = [red.names[i] for i in range(len(red.b)) if red.b[i] != 0]
+        return (f"affine (time- or position-dependent offset) constraint(s) {', '.join(bad)}: "
+                f"the bracket of seed 002 §2.5 is for linear constraints A(q) u = 0")
+    return None

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
-from .zero import random_point
+from ..input.zero import random_point
 
 __all__ = ["FrobeniusResult", "frobenius"]
 
@@ -105,7 +105,7 @@ def frobenius(A: sp.Matrix, q, values: dict | None = None, seed: int = 0) -> Fro
 
 def _symbolic(A, q) -> bool:
     """N^T W_k N == 0 exactly, with N the null space of A (no simplify: cancel and expand only)."""
-    from .budget import BudgetExceeded, time_limit
+    from ..input.budget import BudgetExceeded, time_limit
     try:
         with time_limit(5.0, "the symbolic Frobenius test"):
             basis = A.nullspace(simplify=False)

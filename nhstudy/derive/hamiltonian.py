@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import sym
+from ..input.expr import sym
 from .common import Calculus, reduce_model, tidy, time_derivative
 from .equations import NotApplicable
 from .lagrange import equations_from_reduced

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import TIME
+from ..input.expr import TIME
 from .common import Calculus
 
 __all__ = ["inertia_terms"]

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import TIME
-from .budget import working_on
+from ..input.expr import TIME
+from ..input.budget import working_on
 from .common import Calculus, _affordable, reduce_model, tidy
 from .equations import Equations
 from .kane import inertia_terms

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import TIME
+from ..input.expr import TIME
 from .common import reduce_model, tidy
 from .equations import NotApplicable
 from .lagrange import equations_from_reduced

@@ -36,7 +36,7 @@ def _series(rec, branch, part):
 
 
 def _save(fig, out_dir: Path, stem: str):
-    from ..plots import save_figure
+    from ..simulate.plots import save_figure
     return save_figure(fig, out_dir, stem, dpi=110, tight=True)
 
 

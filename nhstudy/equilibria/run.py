@@ -38,7 +38,7 @@ import numpy as np
 import sympy as sp
 
 from ..derive.common import time_derivative
-from ..expr import sym
+from ..input.expr import sym
 from .changes import locate_changes
 from .continuation import FamilyPoint, follow_family
 from .eigen import STABILITY_RULE, classify, match_eigenvalues, reduced_linearization
@@ -53,7 +53,7 @@ def _specs(ctx):
     raw = getattr(ctx.study, "equilibria", None) or ()
     if raw and all(isinstance(r, EquilibriumSpec) for r in raw):
         return tuple(raw)
-    from ..errors import Document, Problems
+    from ..core.errors import Document, Problems
     probs = Problems(Document(getattr(ctx.study, "path", "study"), raw, {}))
     specs = validate_equilibria(list(raw), probs, model=ctx.model)
     probs.raise_if_any()
@@ -65,7 +65,7 @@ def run(ctx) -> dict:
     Each entry has the stage time limit (``--time-limit``); one that exceeds it is recorded with the
     reason and the others still run."""
     from ..cache.stages import digest, through, through_figures
-    from ..derive.budget import StageTimeout, stage_seconds, time_limit
+    from ..input.budget import StageTimeout, stage_seconds, time_limit
     out = {}
     for spec in _specs(ctx):
         ctx.log(f"equilibria: {spec.name}")
@@ -176,9 +176,9 @@ def solve_entry(model, eqs, spec: EquilibriumSpec, parameter_values: dict, *, sy
 
 
 def _symmetry_warnings(model, spec, parameter_values):
-    """Declared generators that are not symmetries at these parameter values (nhstudy.symmetry)."""
+    """Declared generators that are not symmetries at these parameter values (nhstudy.checks.symmetry)."""
     try:
-        from ..symmetry import check_symmetry
+        from ..checks.symmetry import check_symmetry
     except ImportError:     # pragma: no cover - a build without the symmetry checker
         return []
     out = []

@@ -27,8 +27,8 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from ..errors import brief, did_you_mean
-from ..expr import ExprError, is_velocity, parse, velocity_of
+from ..core.errors import brief, did_you_mean
+from ..input.expr import ExprError, is_velocity, parse, velocity_of
 
 __all__ = ["EquilibriumSpec", "FamilySpec", "validate_equilibria", "ENTRY_KEYS"]
 
@@ -51,7 +51,7 @@ class FamilySpec:
 
     @property
     def text(self):
-        from ..expr import to_text
+        from ..input.expr import to_text
         return to_text(self.expr) if self.kind == "expr" else self.parameter
 
 
@@ -76,7 +76,7 @@ def _number(x):
 
 def validate_equilibria(raw, problems, container=None, key="equilibria", model=None) -> tuple:
     """Check the ``equilibria:`` list ``raw`` (``container[key]``), adding every problem to ``problems``
-    (an :class:`nhstudy.errors.Problems`); returns the valid entries. With ``model`` (the system),
+    (an :class:`nhstudy.core.errors.Problems`); returns the valid entries. With ``model`` (the system),
     names are checked against its coordinates, parameters and symmetries."""
     P = problems
     out = []
@@ -86,13 +86,7 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
         P.add(key, f"found {type(raw).__name__}; expected a list of equilibria, each a mapping with a name",
               container, key)
         return ()
-    coords = free = params = sym_names = eliminated = None
-    if model is not None:
-        coords = list(model.coordinates)
-        free = list(model.free_coordinates)
-        eliminated = dict(model.eliminated)
-        params = [p.name for p in model.parameters]
-        sym_names = [s.name for s in model.symmetries]
+    coords, free, params, sym_names, eliminated = _model_names(model)
     seen = set()
     for i, item in enumerate(raw):
         where = f"{key}[{i}]"
@@ -102,107 +96,18 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
             continue
         before = len(P.items)
         P.check_keys(item, where, ENTRY_KEYS, required=("name",))
-        bad = False
-        name = item.get("name", f"equilibrium_{i}")
-        if not isinstance(name, str) or not NAME_RE.match(name):
-            P.add(f"{where}.name", f"found {brief(name)}; expected a name of letters, digits and _ (at most 64)", item,
-                  "name")
-            bad = True
-        elif name in seen:
-            P.add(f"{where}.name", f"equilibrium name '{name}' is used twice", item, "name")
-            bad = True
-        if isinstance(name, str):
-            seen.add(name)
+        name, bad = _entry_name(P, item, where, i, seen)
+        syms, bad_syms = _entry_symmetries(P, item, where, sym_names)
+        relative, bad_kind = _entry_kind(P, item, where, syms)
+        bad = bad or bad_syms or bad_kind
 
-        syms = item.get("symmetries", []) or []
-        if not isinstance(syms, list) or not all(isinstance(s, str) for s in syms):
-            P.add(f"{where}.symmetries", f"found {syms!r}; expected a list of symmetry names", item, "symmetries")
-            syms, bad = [], True
-        for j, s in enumerate(syms):
-            if sym_names is not None and s not in sym_names:
-                P.add(f"{where}.symmetries[{j}]", f"'{s}' is not a symmetry of the system{did_you_mean(s, sym_names)}; "
-                      f"declared: {', '.join(sym_names) or '(none)'}", syms, j)
-                bad = True
-        if len(set(syms)) != len(syms):
-            P.add(f"{where}.symmetries", "a symmetry is listed twice", item, "symmetries")
-            bad = True
-
-        kind = item.get("kind", "relative_equilibrium" if syms else "equilibrium")
-        if kind not in KINDS:
-            P.add(f"{where}.kind", f"found {kind!r}; expected one of {', '.join(KINDS)}{did_you_mean(kind, KINDS)}",
-                  item, "kind")
-            kind, bad = "equilibrium", True
-        relative = kind == "relative_equilibrium"
-        if relative and not syms:
-            P.add(f"{where}.symmetries", "a relative equilibrium needs the symmetries whose flow it is "
-                  "(symmetries: [names])", item, "kind")
-            bad = True
-
-        def coordinate_map(field_name, allow_velocity):
-            value = item.get(field_name, {}) or {}
-            pos, vel = {}, {}
-            if not isinstance(value, dict):
-                P.add(f"{where}.{field_name}", f"found {value!r}; expected a mapping coordinate: number", item,
-                      field_name)
-                return pos, vel, True
-            failed = False
-            for c, x in value.items():
-                path = f"{where}.{field_name}.{c}"
-                target, is_vel = str(c), False
-                if isinstance(c, str) and c.startswith("dot(") and c.endswith(")"):
-                    target, is_vel = c[4:-1], True
-                if is_vel and not allow_velocity:
-                    P.add(path, f"'{c}' is a velocity; {field_name} takes coordinates"
-                          + (" (velocities are zero at a plain equilibrium)" if field_name == "guess" else ""),
-                          value, c)
-                    failed = True
-                    continue
-                if coords is not None:
-                    if target not in coords:
-                        P.add(path, f"'{target}' is not a coordinate{did_you_mean(target, coords)}; expected one of "
-                              f"{', '.join(free)}", value, c)
-                        failed = True
-                        continue
-                    if target in eliminated:
-                        P.add(path, f"'{target}' is eliminated by a holonomic constraint ({target} = "
-                              f"{_txt(eliminated[target])}); give the free coordinates {', '.join(free)}", value, c)
-                        failed = True
-                        continue
-                if not _number(x):
-                    P.add(path, f"found {x!r}; expected a number", value, c)
-                    failed = True
-                    continue
-                (vel if is_vel else pos)[target] = float(x)
-            return pos, vel, failed
-
-        pin, pin_vel, f1 = coordinate_map("pin", relative)
-        guess, guess_vel, f2 = coordinate_map("guess", relative)
+        pin, pin_vel, f1 = _coordinate_map(P, item, where, "pin", relative, coords, free, eliminated)
+        guess, guess_vel, f2 = _coordinate_map(P, item, where, "guess", relative, coords, free, eliminated)
         bad = bad or f1 or f2
 
-        omega = item.get("omega", {}) or {}
-        if not isinstance(omega, dict):
-            P.add(f"{where}.omega", f"found {omega!r}; expected a mapping symmetry: number", item, "omega")
-            omega, bad = {}, True
-        for s, x in omega.items():
-            if s not in syms:
-                P.add(f"{where}.omega.{s}", f"'{s}' is not one of this entry's symmetries "
-                      f"({', '.join(syms) or 'none'}){did_you_mean(s, syms)}", omega, s)
-                bad = True
-            elif not _number(x):
-                P.add(f"{where}.omega.{s}", f"found {x!r}; expected a number", omega, s)
-                bad = True
-        if omega and not relative:
-            P.add(f"{where}.omega", "group velocities are only for a relative equilibrium", item, "omega")
-            bad = True
-
-        tols = {}
-        for tkey, default in (("tolerance", 1e-6), ("residual_tol", 1e-9)):
-            x = item.get(tkey, default)
-            if not _number(x) or not 0 < float(x) < 1:
-                P.add(f"{where}.{tkey}", f"found {x!r}; expected a number between 0 and 1", item, tkey)
-                bad = True
-                x = default
-            tols[tkey] = float(x)
+        omega, bad_omega = _entry_omega(P, item, where, syms, relative)
+        tols, bad_tols = _entry_tolerances(P, item, where)
+        bad = bad or bad_omega or bad_tols
 
         family = None
         if "family" in item:
@@ -216,8 +121,144 @@ def validate_equilibria(raw, problems, container=None, key="equilibria", model=N
     return tuple(out)
 
 
+def _model_names(model):
+    """(coordinates, free coordinates, parameters, symmetries, eliminated) of ``model``; all None without one."""
+    coords = free = params = sym_names = eliminated = None
+    if model is not None:
+        coords = list(model.coordinates)
+        free = list(model.free_coordinates)
+        eliminated = dict(model.eliminated)
+        params = [p.name for p in model.parameters]
+        sym_names = [s.name for s in model.symmetries]
+    return coords, free, params, sym_names, eliminated
+
+
+def _entry_name(P, item, where, i, seen):
+    """(name, bad): an entry's name, recorded in ``seen``."""
+    bad = False
+    name = item.get("name", f"equilibrium_{i}")
+    if not isinstance(name, str) or not NAME_RE.match(name):
+        P.add(f"{where}.name", f"found {brief(name)}; expected a name of letters, digits and _ (at most 64)", item,
+              "name")
+        bad = True
+    elif name in seen:
+        P.add(f"{where}.name", f"equilibrium name '{name}' is used twice", item, "name")
+        bad = True
+    if isinstance(name, str):
+        seen.add(name)
+    return name, bad
+
+
+def _entry_symmetries(P, item, where, sym_names):
+    """(symmetries, bad): an entry's list of the system's symmetry names."""
+    bad = False
+    syms = item.get("symmetries", []) or []
+    if not isinstance(syms, list) or not all(isinstance(s, str) for s in syms):
+        P.add(f"{where}.symmetries", f"found {syms!r}; expected a list of symmetry names", item, "symmetries")
+        syms, bad = [], True
+    for j, s in enumerate(syms):
+        if sym_names is not None and s not in sym_names:
+            P.add(f"{where}.symmetries[{j}]", f"'{s}' is not a symmetry of the system{did_you_mean(s, sym_names)}; "
+                  f"declared: {', '.join(sym_names) or '(none)'}", syms, j)
+            bad = True
+    if len(set(syms)) != len(syms):
+        P.add(f"{where}.symmetries", "a symmetry is listed twice", item, "symmetries")
+        bad = True
+    return syms, bad
+
+
+def _entry_kind(P, item, where, syms):
+    """(relative, bad): whether the entry is a relative equilibrium."""
+    bad = False
+    kind = item.get("kind", "relative_equilibrium" if syms else "equilibrium")
+    if kind not in KINDS:
+        P.add(f"{where}.kind", f"found {kind!r}; expected one of {', '.join(KINDS)}{did_you_mean(kind, KINDS)}",
+              item, "kind")
+        kind, bad = "equilibrium", True
+    relative = kind == "relative_equilibrium"
+    if relative and not syms:
+        P.add(f"{where}.symmetries", "a relative equilibrium needs the symmetries whose flow it is "
+              "(symmetries: [names])", item, "kind")
+        bad = True
+    return relative, bad
+
+
+def _coordinate_map(P, item, where, field_name, allow_velocity, coords, free, eliminated):
+    """(positions, velocities, failed) of the entry's mapping ``field_name`` (pin or guess)."""
+    value = item.get(field_name, {}) or {}
+    pos, vel = {}, {}
+    if not isinstance(value, dict):
+        P.add(f"{where}.{field_name}", f"found {value!r}; expected a mapping coordinate: number", item,
+              field_name)
+        return pos, vel, True
+    failed = False
+    for c, x in value.items():
+        path = f"{where}.{field_name}.{c}"
+        target, is_vel = str(c), False
+        if isinstance(c, str) and c.startswith("dot(") and c.endswith(")"):
+            target, is_vel = c[4:-1], True
+        if is_vel and not allow_velocity:
+            P.add(path, f"'{c}' is a velocity; {field_name} takes coordinates"
+                  + (" (velocities are zero at a plain equilibrium)" if field_name == "guess" else ""),
+                  value, c)
+            failed = True
+            continue
+        if coords is not None:
+            if target not in coords:
+                P.add(path, f"'{target}' is not a coordinate{did_you_mean(target, coords)}; expected one of "
+                      f"{', '.join(free)}", value, c)
+                failed = True
+                continue
+            if target in eliminated:
+                P.add(path, f"'{target}' is eliminated by a holonomic constraint ({target} = "
+                      f"{_txt(eliminated[target])}); give the free coordinates {', '.join(free)}", value, c)
+                failed = True
+                continue
+        if not _number(x):
+            P.add(path, f"found {x!r}; expected a number", value, c)
+            failed = True
+            continue
+        (vel if is_vel else pos)[target] = float(x)
+    return pos, vel, failed
+
+
+def _entry_omega(P, item, where, syms, relative):
+    """(omega, bad): the rough group velocities of a relative equilibrium, by symmetry name."""
+    bad = False
+    omega = item.get("omega", {}) or {}
+    if not isinstance(omega, dict):
+        P.add(f"{where}.omega", f"found {omega!r}; expected a mapping symmetry: number", item, "omega")
+        omega, bad = {}, True
+    for s, x in omega.items():
+        if s not in syms:
+            P.add(f"{where}.omega.{s}", f"'{s}' is not one of this entry's symmetries "
+                  f"({', '.join(syms) or 'none'}){did_you_mean(s, syms)}", omega, s)
+            bad = True
+        elif not _number(x):
+            P.add(f"{where}.omega.{s}", f"found {x!r}; expected a number", omega, s)
+            bad = True
+    if omega and not relative:
+        P.add(f"{where}.omega", "group velocities are only for a relative equilibrium", item, "omega")
+        bad = True
+    return omega, bad
+
+
+def _entry_tolerances(P, item, where):
+    """(tols, bad): the entry's tolerance and residual_tol (defaults when not valid)."""
+    bad = False
+    tols = {}
+    for tkey, default in (("tolerance", 1e-6), ("residual_tol", 1e-9)):
+        x = item.get(tkey, default)
+        if not _number(x) or not 0 < float(x) < 1:
+            P.add(f"{where}.{tkey}", f"found {x!r}; expected a number between 0 and 1", item, tkey)
+            bad = True
+            x = default
+        tols[tkey] = float(x)
+    return tols, bad
+
+
 def _txt(e):
-    from ..expr import to_text
+    from ..input.expr import to_text
     return to_text(e)
 
 
@@ -231,6 +272,18 @@ def _family(P, fam, where, item, coords, params, relative):
     if not isinstance(name, str) or not NAME_RE.match(name):
         P.add(f"{where}.name", f"found {name!r}; expected a name of letters, digits and _", fam, "name")
         ok = False
+    has_expr, expr, parameter, source_ok = _family_source(P, fam, where, item, coords, params, relative)
+    grid, ok = _family_values(P, fam, where, ok and source_ok)
+    start, start_ok = _family_start(P, fam, where, grid)
+    if not (ok and start_ok):
+        return None
+    return FamilySpec(name=name, kind="expr" if has_expr else "parameter", expr=expr, parameter=parameter,
+                      start=float(start) if start is not None else grid[0], values=grid)
+
+
+def _family_source(P, fam, where, item, coords, params, relative):
+    """(has_expr, expr, parameter, ok): what the family follows, an expression of the state or a parameter."""
+    ok = True
     has_expr, has_par = "expr" in fam, "parameter" in fam
     expr = parameter = None
     if has_expr == has_par:
@@ -238,37 +291,50 @@ def _family(P, fam, where, item, coords, params, relative):
               + ("; found both" if has_expr else ""), item, "family")
         ok = False
     elif has_expr:
-        try:
-            expr = parse(fam["expr"])
-        except ExprError as exc:
-            P.add(f"{where}.expr", str(exc), fam, "expr")
-            ok = False
-        if expr is not None and coords is not None:
-            allowed = set(coords) | set(params)
-            for s in sorted(expr.free_symbols, key=lambda s: s.name):
-                if is_velocity(s):
-                    if velocity_of(s) not in coords:
-                        P.add(f"{where}.expr", f"dot({velocity_of(s)}): '{velocity_of(s)}' is not a coordinate",
-                              fam, "expr")
-                        ok = False
-                    elif not relative:
-                        P.add(f"{where}.expr", f"uses {s.name}, but velocities are zero at a plain equilibrium",
-                              fam, "expr")
-                        ok = False
-                elif s.name not in allowed:
-                    P.add(f"{where}.expr", f"undeclared name '{s.name}'{did_you_mean(s.name, sorted(allowed))}; "
-                          f"expected coordinates, dot(coordinate) and parameters", fam, "expr")
-                    ok = False
-        if expr is not None and not expr.free_symbols - {p for p in expr.free_symbols if params and p.name in params}:
-            P.add(f"{where}.expr", "does not depend on the state; a family needs a function of the state "
-                  "(or use parameter: NAME)", fam, "expr")
-            ok = False
+        expr, ok = _family_expr(P, fam, where, coords, params, relative)
     else:
         parameter = fam["parameter"]
         if not isinstance(parameter, str) or (params is not None and parameter not in params):
             P.add(f"{where}.parameter", f"found {parameter!r}; expected one of the system's parameters "
                   f"{', '.join(params or [])}{did_you_mean(parameter, params or [])}", fam, "parameter")
             ok = False
+    return has_expr, expr, parameter, ok
+
+
+def _family_expr(P, fam, where, coords, params, relative):
+    """(expr, ok): the family's ``expr``, a function of the state (coordinates, velocities, parameters)."""
+    ok = True
+    expr = None
+    try:
+        expr = parse(fam["expr"])
+    except ExprError as exc:
+        P.add(f"{where}.expr", str(exc), fam, "expr")
+        ok = False
+    if expr is not None and coords is not None:
+        allowed = set(coords) | set(params)
+        for s in sorted(expr.free_symbols, key=lambda s: s.name):
+            if is_velocity(s):
+                if velocity_of(s) not in coords:
+                    P.add(f"{where}.expr", f"dot({velocity_of(s)}): '{velocity_of(s)}' is not a coordinate",
+                          fam, "expr")
+                    ok = False
+                elif not relative:
+                    P.add(f"{where}.expr", f"uses {s.name}, but velocities are zero at a plain equilibrium",
+                          fam, "expr")
+                    ok = False
+            elif s.name not in allowed:
+                P.add(f"{where}.expr", f"undeclared name '{s.name}'{did_you_mean(s.name, sorted(allowed))}; "
+                      f"expected coordinates, dot(coordinate) and parameters", fam, "expr")
+                ok = False
+    if expr is not None and not expr.free_symbols - {p for p in expr.free_symbols if params and p.name in params}:
+        P.add(f"{where}.expr", "does not depend on the state; a family needs a function of the state "
+              "(or use parameter: NAME)", fam, "expr")
+        ok = False
+    return expr, ok
+
+
+def _family_values(P, fam, where, ok):
+    """(grid, ok): the family's grid of ``values: {from, to, num}``; ``ok`` so far comes in, updated."""
     values = fam.get("values")
     grid = ()
     if values is None:
@@ -304,6 +370,12 @@ def _family(P, fam, where, item, coords, params, relative):
                         ok, grid = False, ()
             else:
                 ok = False
+    return grid, ok
+
+
+def _family_start(P, fam, where, grid):
+    """(start, ok): the family value the guess belongs to, inside the grid; None when not given."""
+    ok = True
     start = fam.get("start")
     if start is not None:
         if not _number(start):
@@ -312,7 +384,4 @@ def _family(P, fam, where, item, coords, params, relative):
         elif grid and not min(grid) <= float(start) <= max(grid):
             P.add(f"{where}.start", f"{start} is outside values ({grid[0]} to {grid[-1]})", fam, "start")
             ok = False
-    if not ok:
-        return None
-    return FamilySpec(name=name, kind="expr" if has_expr else "parameter", expr=expr, parameter=parameter,
-                      start=float(start) if start is not None else grid[0], values=grid)
+    return start, ok

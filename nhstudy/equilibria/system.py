@@ -22,7 +22,7 @@ import time
 import numpy as np
 import sympy as sp
 
-from ..expr import sym, to_text
+from ..input.expr import sym, to_text
 from ..derive.common import Calculus
 from ..numeric.backend import compile_vector
 

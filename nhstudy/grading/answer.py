@@ -1,9 +1,9 @@
 """One answer of a submission: parsed through the expression language, checked against the shape
 the question expects and the names a student may use, and capped in size.
 
-Every expression goes through :func:`nhstudy.expr.parse` (never eval); on top of its limits an
+Every expression goes through :func:`nhstudy.input.expr.parse` (never eval); on top of its limits an
 answer is capped at :data:`MAX_CHARS` characters and :data:`MAX_OPS` operations per entry, no
-power above :data:`nhstudy.expr.MAX_POWER` after sympy combines nested powers, and an estimate of
+power above :data:`nhstudy.input.expr.MAX_POWER` after sympy combines nested powers, and an estimate of
 its size when multiplied out of at most :data:`MAX_EXPANDED` terms, so that a hostile answer such as
 ``(a + b + c + d + e + f)**60`` is refused before anything tries to expand it.
 """
@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from ..derive.budget import expanded_terms as _expanded_terms
-from ..errors import Problem, did_you_mean
-from ..expr import MAX_POWER, ExprError, is_velocity, parse, velocity_of
+from ..input.budget import expanded_terms as _expanded_terms
+from ..core.errors import Problem, did_you_mean
+from ..input.expr import MAX_POWER, ExprError, is_velocity, parse, velocity_of
 
 __all__ = ["Parsed", "Names", "parse_answer", "MAX_CHARS", "MAX_OPS", "MAX_EXPANDED", "MAX_ENTRIES"]
 
@@ -208,5 +208,5 @@ def _caps(e, path, container, key):
 
 
 def expanded_terms(e, cap=MAX_EXPANDED + 1) -> int:
-    """nhstudy.derive.budget.expanded_terms, capped at the answer's limit."""
+    """nhstudy.input.budget.expanded_terms, capped at the answer's limit."""
     return _expanded_terms(e, cap)

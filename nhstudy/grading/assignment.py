@@ -41,9 +41,9 @@ from pathlib import Path
 from ..claims import KINDS, parse_claims
 from ..claims.spec import COMMON_KEYS, parse_definitions
 from ..equilibria.spec import validate_equilibria
-from ..errors import InputError, Problems, did_you_mean, load_yaml
-from ..expr import ExprError, parse
-from ..model import load_system, resolve_file, resolve_system
+from ..core.errors import InputError, Problems, did_you_mean, load_yaml
+from ..input.expr import ExprError, parse
+from ..input.model import load_system, resolve_file, resolve_system
 from .relocate import CLAIM_KEY, Relocated
 from .shapes import Shape, answer_slot, shape_of
 from .variants import Variants, parse_variants

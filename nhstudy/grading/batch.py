@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import __version__
-from ..errors import InputError, Problem
+from ..core.errors import InputError, Problem
 from .grade import SCHEMA, grade_submission
 from .outputs import write_outputs
 from .reference import prepare

@@ -13,8 +13,8 @@ from __future__ import annotations
 import sympy as sp
 
 from ..claims import parse_claims
-from ..errors import InputError
-from ..expr import sym
+from ..core.errors import InputError
+from ..input.expr import sym
 from .relocate import CLAIM_KEY, Relocated
 
 __all__ = ["run_claim", "parse_claim", "fixed_parameters", "exact"]

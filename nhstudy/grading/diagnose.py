@@ -26,7 +26,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..claims.compare import simplify_difference
-from ..expr import is_velocity, to_text
+from ..input.expr import is_velocity, to_text
 
 __all__ = ["diagnose_expr", "diagnose_matrix", "diagnose_number", "state_free", "ratio", "slip"]
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import ExprError, parse, to_text
+from ..input.expr import ExprError, parse, to_text
 from .diagnose import state_free
 
 __all__ = ["Disclosure"]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..claims.compare import compare, simplify_difference
-from ..expr import to_text
+from ..input.expr import to_text
 from .diagnose import ratio, state_free
 
 __all__ = ["how_equal", "on_distribution", "scaled", "distribution_note", "RANK", "MESSAGES", "values_note"]

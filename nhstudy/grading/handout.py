@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..expr import to_text
-from ..resources import find_bundled
+from ..input.expr import to_text
+from ..core.resources import find_bundled
 from .answer import Names
 from .prompt import paragraphs
 from .render import render_page, write_pdf, write_text

@@ -6,7 +6,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..claims.compare import compare, simplify_difference
-from ..expr import TIME, sym, to_text
+from ..input.expr import TIME, sym, to_text
 from .claim import run_claim
 from .diagnose import slip
 from .verdict import MAX_SHOWN, judgement, undetermined

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import ExprError, parse, to_text
+from ..input.expr import ExprError, parse, to_text
 from .claim import run_claim
 from .diagnose import diagnose_expr, diagnose_matrix, slip
 from .equivalence import MESSAGES, how_equal, on_distribution, scaled, values_note, weakest

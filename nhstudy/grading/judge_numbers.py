@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ..expr import sym
+from ..input.expr import sym
 from .claim import parse_claim, run_claim
 from .diagnose import diagnose_number, slip
 from .verdict import judgement, undetermined

@@ -10,11 +10,11 @@ and ``review`` says why a person should look). Nothing here raises on a student'
 """
 from __future__ import annotations
 
-from ..errors import InputError, Problem
+from ..core.errors import InputError, Problem
 from .answer import parse_answer
 from .disclosure import Disclosure
 from .judge import judge
-from ..derive.budget import StageTimeout, time_limit
+from ..input.budget import StageTimeout, time_limit
 
 __all__ = ["grade_question", "answer_display", "VERDICTS"]
 

@@ -27,7 +27,7 @@ from ..cache import cached_compile, cached_derive, cached_result
 from ..claims.env import Env
 from ..claims.spec import Names as ClaimNames
 from ..derive.common import tidy, time_derivative
-from ..errors import InputError, Problem
+from ..core.errors import InputError, Problem
 from .answer import Names
 
 __all__ = ["Reference", "prepare", "formulations_for", "SEED", "change_point"]
@@ -110,7 +110,7 @@ class Reference:
         return act if isinstance(act, sp.MatrixBase) else sp.sympify(act)
 
     def _rate(self, q):
-        from ..expr import parse
+        from ..input.expr import parse
         acc = self.env.accelerations()
         if acc is None:
             return None
@@ -119,14 +119,14 @@ class Reference:
         return tidy(self.env.on_distribution(time_derivative(f, eq.q, eq.u, list(acc))))
 
     def _identity(self, q):
-        from ..expr import parse
+        from ..input.expr import parse
         other = "equals" if q.slot == "identity" else "identity"
         e = self.env.expand(parse(q.check[other]))
         return tidy(self.env.on_distribution(e) if q.check.get("where") == "distribution" else e)
 
     def _value(self, q):
         from ..claims.value import _value, points_of
-        from ..expr import parse
+        from ..input.expr import parse
         pts, _ = points_of(self.env, q.check["at"], _range(q.check))
         f = self.env.expand(parse(q.check["value"]))
         return [(p.get("family"), _value(self.env, f, p["state"])) for p in pts or []]

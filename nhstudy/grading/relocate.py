@@ -7,7 +7,7 @@ question's ``check`` in the assignment, the ``answers`` entry in a submission) a
 """
 from __future__ import annotations
 
-from ..errors import Problems
+from ..core.errors import Problems
 
 __all__ = ["Relocated", "CLAIM_KEY"]
 

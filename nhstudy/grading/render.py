@@ -8,7 +8,7 @@ from markupsafe import Markup
 
 from ..report.html import environment
 from ..report.mathml import latex_to_mathml
-from ..resources import resource_dir
+from ..core.resources import resource_dir
 
 __all__ = ["render_page", "write_pdf", "write_text"]
 

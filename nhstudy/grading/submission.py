@@ -22,7 +22,7 @@ import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..errors import InputError, Problem, Problems, brief, did_you_mean, load_yaml
+from ..core.errors import InputError, Problem, Problems, brief, did_you_mean, load_yaml
 
 __all__ = ["Submission", "Answer", "load_submission", "short_repr", "flow", "TOP_KEYS", "ID_RE", "MAX_SUBMISSION_BYTES"]
 
@@ -86,7 +86,7 @@ def _read_submission(path: Path) -> bytes:
     """The file's bytes, read only when it is a regular file of at most MAX_SUBMISSION_BYTES: a
     symbolic link (which could point at any file the grader can read, and whose lines a message
     would then quote to the student), a device, a pipe or a folder is refused without opening it,
-    and the size is checked before reading (as nhstudy.yaml_reader does for every other file)."""
+    and the size is checked before reading (as nhstudy.core.yaml_reader does for every other file)."""
     try:
         st = os.lstat(path)
     except OSError as exc:

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import InputError, Problem
-from ..model import resolve_file
+from ..core.errors import InputError, Problem
+from ..input.model import resolve_file
 from .answer import Names, parse_answer
 from .assignment import load_assignment
 from .submission import load_submission, short_repr

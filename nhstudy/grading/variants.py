@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 from decimal import Decimal
 
-from ..errors import did_you_mean
+from ..core.errors import did_you_mean
 
 __all__ = ["Variants", "parse_variants", "MAX_VALUES"]
 

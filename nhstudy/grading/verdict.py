@@ -5,7 +5,7 @@
 """
 from __future__ import annotations
 
-from ..expr import to_text
+from ..input.expr import to_text
 from .equivalence import MESSAGES, distribution_note
 
 __all__ = ["judgement", "undetermined", "how_parts", "MAX_SHOWN"]

@@ -1,4 +1,6 @@
-"""The numeric stage: ``compile(equations) -> NumericProblem`` (fast callables, no per-call sympy)."""
+"""The numeric stage: ``compile(equations) -> NumericProblem``, fast callables with no per-call
+sympy (the right-hand side with the multipliers eliminated, its matrices, the Jacobian, through
+symengine's LLVM backend or the C module), and the bracket evaluated at states (``bracket``)."""
 from __future__ import annotations
 
 from .backend import available_backends, default_backend
@@ -11,7 +13,7 @@ __all__ = ["compile", "NumericProblem", "SingularSystemError", "NotCompiledError
 
 def _missing_step(obj, stage: str):
     from ..derive import Derivation, Equations
-    from ..model import Model
+    from ..input.model import Model
     if isinstance(obj, Model):
         return NotCompiledError(
             f"{stage} needs a compiled NumericProblem, got the symbolic Model {obj.name!r}: derive it first "
@@ -44,7 +46,7 @@ def compile(equations, parameters: dict | None = None, backend: str | None = Non
     from ..derive import Equations
     if not isinstance(equations, Equations):
         from ..derive import Derivation
-        from ..model import Model
+        from ..input.model import Model
         if isinstance(equations, Model):
             raise NotCompiledError(f"compile needs derived Equations, got the Model {equations.name!r}: derive "
                                    f"it first (nhstudy.derive(model).primary)")

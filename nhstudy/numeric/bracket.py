@@ -18,30 +18,18 @@ and at each state (q, u) numpy forms, with the same conventions as the symbolic 
 ``NumericBracket.rhs(t, x)`` is the bracket's vector field Y, so the formulation comparison treats
 it like any compiled formulation; ``nonholonomic``/``poisson``/``pairing`` evaluate brackets of
 two functions at states for the claims. Agreement with the symbolic structure where both exist is
-tested (tests/test_bracket_numeric.py)."""
+tested (tests/numeric/test_bracket_numeric.py)."""
 from __future__ import annotations
 
 import numpy as np
 import sympy as sp
 
-from ..expr import TIME, parse
-from ..derive.common import Calculus, elimination_subs, parameter_subs, reduce_model
+from ..input.expr import TIME, parse
+from ..derive.common import Calculus, bracket_applicability, elimination_subs, parameter_subs, reduce_model
+from ..derive.equations import NotApplicable
 from .backend import compile_vector
 
-__all__ = ["NumericBracket", "numeric_bracket", "bracket_applicability"]
-
-
-def bracket_applicability(red) -> str | None:
-    """Why the bracket of seed 002 does not apply to the reduced system, or None (shared by the
-    symbolic and the numeric bracket)."""
-    if red.L.has(TIME):
-        return ("the Lagrangian depends on time explicitly; the bracket formulation needs a "
-                "time-independent symplectic form")
-    if any(bi != 0 for bi in red.b):
-        bad = [red.names[i] for i in range(len(red.b)) if red.b[i] != 0]
-        return (f"affine (time- or position-dependent offset) constraint(s) {', '.join(bad)}: "
-                f"the bracket of seed 002 §2.5 is for linear constraints A(q) u = 0")
-    return None
+__all__ = ["NumericBracket", "numeric_bracket"]
 
 
 class NumericBracket:
@@ -50,7 +38,6 @@ class NumericBracket:
     formulation = "bracket"
 
     def __init__(self, model, parameters: dict | None = None, backend: str | None = None):
-        from ..derive import NotApplicable
         red = reduce_model(model)
         why = bracket_applicability(red)
         if why:

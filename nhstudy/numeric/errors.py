@@ -1,7 +1,7 @@
 """Errors of the numeric stages."""
 from __future__ import annotations
 
-from ..errors import NHStudyError
+from ..core.errors import NHStudyError
 
 __all__ = ["SingularSystemError", "NotCompiledError", "describe_state"]
 

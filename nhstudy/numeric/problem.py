@@ -29,7 +29,7 @@ import sympy as sp
 from scipy.linalg.lapack import dgesv, dgetrf, dgetri, dgetrs
 
 from ..derive.common import elimination_subs
-from ..expr import parse, sym
+from ..input.expr import parse, sym
 from .backend import compile_vector, se, to_symengine
 from .errors import SingularSystemError
 

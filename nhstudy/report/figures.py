@@ -1,7 +1,7 @@
 """Figures: SVG files beside the report, inlined so that the HTML is one self-contained file.
 
 Every inlined SVG is read with an XML parser and written back through an allow-list of SVG
-elements and attributes (nhstudy.svgsafe: no script, event handler, animation, foreignObject,
+elements and attributes (nhstudy.core.svgsafe: no script, event handler, animation, foreignObject,
 link or outside reference survives, whatever the file or a cache entry holds); it gets its own id
 prefix (matplotlib reuses ids such as glyph and clip-path names across files) and its style sheet
 is scoped to the figure.
@@ -14,7 +14,7 @@ from pathlib import Path
 
 from markupsafe import Markup
 
-from ..svgsafe import SvgRefused, clean_svg
+from ..core.svgsafe import SvgRefused, clean_svg
 
 __all__ = ["inline_svg", "load_figure", "svg_picture", "FigureMissing", "report_file"]
 
@@ -35,7 +35,7 @@ def report_file(relpath) -> bool:
 
 def inline_svg(text: str, prefix: str, *, css_class: str = "figure-svg", label: str = "") -> Markup:
     """Clean ``text`` (an SVG document) for inlining in HTML; ids get ``prefix``. ValueError if it
-    is not an SVG document the XML parser reads (nhstudy.svgsafe)."""
+    is not an SVG document the XML parser reads (nhstudy.core.svgsafe)."""
     root_id = f"{prefix}root"
     defaults = {"role": "img", "aria-label": label} if label else None
     try:

@@ -11,7 +11,7 @@ import os
 from jinja2 import ChainableUndefined, Environment, FileSystemLoader, StrictUndefined, select_autoescape
 from markupsafe import Markup
 
-from ..resources import resource_dir
+from ..core.resources import resource_dir
 from .figures import svg_picture
 from .fmt import BADGE_CLASS, human, num, seconds
 from .mathml import latex_to_mathml

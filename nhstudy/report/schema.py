@@ -2,7 +2,7 @@
 
     results_problems(results) -> [Problem]      (empty: the report can be rendered from it)
 
-``nhstudy report`` (and a replayed run, nhstudy.cache.replay) reads a results.json that anyone may
+``nhstudy report`` (and a replayed run, nhstudy.pipeline.replay) reads a results.json that anyone may
 have edited: a key of the wrong type is exit 2 naming the key (``claims[3].verdict: found 5;
 expected a string``), not a crash. The schema is RECORDS.md's, for the keys the report code reads:
 a key the report does not read is not checked, a missing key hides its section (only ``schema`` is
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import re
 
-from ..errors import Problem, brief
+from ..core.errors import Problem, brief
 from .figures import report_file
 
 __all__ = ["results_problems", "SCHEMA"]

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..verdicts import claim_counts
+from .verdicts import claim_counts
 from .figures import FigureMissing, inline_svg, load_figure, report_file
 from .fmt import human, is_number
 from .svgplot import STABILITY_COLORS, Chart

@@ -4,7 +4,7 @@ A failing integration (step-size collapse, NaN, overflow, a singular matrix, lea
 the equations, an error while the solver is set up, the step or wall-time limit) is not an
 exception: the result has status ``failed``, the time it stopped, why, and the trajectory so far.
 
-Limits: at most ``max_steps`` steps (default nhstudy.study.MAX_STEPS) and ``wall_seconds`` of wall
+Limits: at most ``max_steps`` steps (default nhstudy.study.load.MAX_STEPS) and ``wall_seconds`` of wall
 time (default the stage limit, ``--time-limit``); the number of samples is bounded when the study is
 validated.
 """
@@ -15,8 +15,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from ..boundary import describe
-from ..errors import NHStudyError
+from ..core.boundary import describe
+from ..core.errors import NHStudyError
 from .base import solver_class
 from .stepdrift import StepDrift
 from .system import SimSystem
@@ -79,14 +79,13 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
     ``wall_seconds`` (default the stage limit, --time-limit) stop the run there, recorded as failed
     with the trajectory so far.
     """
-    from ..limits import stage_seconds
-    from ..study import MAX_STEPS
+    from ..core.limits import stage_seconds
+    from ..core.limits import MAX_STEPS
     started = time.perf_counter()
     max_steps = MAX_STEPS if max_steps is None else max_steps
     wall_seconds = stage_seconds() if wall_seconds is None else wall_seconds
     t1 = float(spec.t_end)
     ts, ys = [], []
-    status, message = "ok", None
     extra = {}
     try:
         cls = solver_class(spec.method)
@@ -110,11 +109,32 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
     except Exception:  # noqa: BLE001 - an energy that cannot be evaluated at the start: samples only
         drift = None
     grid = _sample_times(t0, t1, spec.samples)
-    k = 1                                         # next sample to produce
     stride = None
     if cls.fixed_step:
         stride = max(1, int(round(solver.nsteps_total / max(1, spec.samples - 1))))
         extra["step"] = solver.h
+    solver, status, message = _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, extra,
+                                         progress, max_steps, wall_seconds, started, t0, t1)
+    if status == "failed" and (not ts or ts[-1] < solver.t) and np.all(np.isfinite(solver.y)):
+        ts.append(float(solver.t))               # the state where it stopped: the trajectory so far
+        ys.append(solver.y.copy())
+    if status == "failed" and "domain" not in (message or ""):
+        why = _domain_hint(system, solver) or _singular_hint(problem, solver, np.asarray(x0, dtype=float))
+        if why:
+            message += f"; {why}"
+    res = _result(spec, system, solver, status, message, ts, ys, extra, drift, started)
+    if progress is not None:
+        progress(1.0)
+    return res
+
+
+def _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, extra, progress, max_steps,
+               wall_seconds, started, t0, t1):
+    """Step ``solver`` to the end (or until it fails or reaches a limit), sampling it into ``ts``,
+    ``ys``; returns (solver, status, message): the solver it ended with (a projection may restart
+    it) and how it ended."""
+    status, message = "ok", None
+    k = 1                                         # next sample to produce
     last_report = 0.0
     try:
         while solver.status == "running":
@@ -134,31 +154,12 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
                 status, message = "failed", solver.message
                 break
             x = solver.y[:-1]
-            kept = solver.y                   # the state the motion continues from (projected, if it projects)
             why = system.domain_violation(solver.t, x, step=True)
             if why:
                 status, message = "failed", f"{why} at t = {solver.t:.6g}"
                 break
             t_step = solver.t
-            if cls.fixed_step:
-                if solver.nsteps % stride == 0 or solver.status == "finished":
-                    ts.append(solver.t)
-                    ys.append(solver.y.copy())
-            else:
-                while k < len(grid) and grid[k] <= solver.t:
-                    yk = solver.dense(grid[k]) if grid[k] < solver.t else solver.y.copy()
-                    if spec.stabilize == "projection":
-                        yk = system.project(float(grid[k]), np.array(yk))
-                    ts.append(float(grid[k]))
-                    ys.append(np.array(yk))
-                    k += 1
-                if spec.stabilize == "projection":
-                    y = kept = system.project(solver.t, solver.y)
-                    if solver.status == "running" and not _reset(solver, y):
-                        if _beyond_tolerance(solver, y, spec):
-                            solver = _restart(make, solver, y)   # restart from the projected state
-                        else:
-                            kept = solver.y      # within the error it accepts: its history goes on
+            solver, kept, k = _sample_step(spec, system, cls, make, solver, grid, k, stride, ts, ys)
             if drift is not None:
                 drift.update(t_step, kept[None, :])
                 if cls.fixed_step and drift.energy[0] > FIXED_STEP_ENERGY_ERROR:
@@ -171,13 +172,38 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
         status, message = "failed", str(exc)
     except Exception as exc:  # noqa: BLE001 - whatever stops a step is a recorded failure, with the reason
         status, message = "failed", f"{_reason(exc)} in the step from t = {solver.t:.6g}"
-    if status == "failed" and (not ts or ts[-1] < solver.t) and np.all(np.isfinite(solver.y)):
-        ts.append(float(solver.t))               # the state where it stopped: the trajectory so far
-        ys.append(solver.y.copy())
-    if status == "failed" and "domain" not in (message or ""):
-        why = _domain_hint(system, solver) or _singular_hint(problem, solver, np.asarray(x0, dtype=float))
-        if why:
-            message += f"; {why}"
+    return solver, status, message
+
+
+def _sample_step(spec, system, cls, make, solver, grid, k, stride, ts, ys):
+    """The samples up to the step just taken (every ``stride``-th step of a fixed-step method, the
+    grid's times otherwise), and a projection's restart; returns (solver, kept, k): the solver to go
+    on with, the state the motion continues from (projected, if it projects) and the next sample."""
+    kept = solver.y
+    if cls.fixed_step:
+        if solver.nsteps % stride == 0 or solver.status == "finished":
+            ts.append(solver.t)
+            ys.append(solver.y.copy())
+    else:
+        while k < len(grid) and grid[k] <= solver.t:
+            yk = solver.dense(grid[k]) if grid[k] < solver.t else solver.y.copy()
+            if spec.stabilize == "projection":
+                yk = system.project(float(grid[k]), np.array(yk))
+            ts.append(float(grid[k]))
+            ys.append(np.array(yk))
+            k += 1
+        if spec.stabilize == "projection":
+            y = kept = system.project(solver.t, solver.y)
+            if solver.status == "running" and not _reset(solver, y):
+                if _beyond_tolerance(solver, y, spec):
+                    solver = _restart(make, solver, y)   # restart from the projected state
+                else:
+                    kept = solver.y      # within the error it accepts: its history goes on
+    return solver, kept, k
+
+
+def _result(spec, system, solver, status, message, ts, ys, extra, drift, started):
+    """The SimResult of the samples ``ts``, ``ys`` and how the run ended."""
     Y = np.array(ys)
     res = SimResult(spec.name, spec.method, status, message, np.array(ts), Y[:, :-1], Y[:, -1],
                     nfev=system.nfev, njev=system.njev, nsteps=_steps(solver), wall_s=time.perf_counter() - started,
@@ -189,8 +215,6 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
     if hasattr(solver, "newton_iterations"):
         res.extra["newton_iterations"] = solver.newton_iterations
         res.extra["jacobian_updates"] = solver.jacobian_updates
-    if progress is not None:
-        progress(1.0)
     return res
 
 

@@ -2,7 +2,7 @@
 
 A study's ``initial:`` may be a list of initial mappings or a mapping in which some values are
 grids ``{from, to, num}`` (their product: the keys in the order written, the last one varying
-fastest; nhstudy.study). Every member's initial state is solved and validated as a single
+fastest; nhstudy.study.load). Every member's initial state is solved and validated as a single
 simulation's is (:func:`member_initial_states`, the same messages, located at
 ``simulations[i].initial[j]`` for a list and at ``simulations[i].initial`` naming the member for a
 grid).
@@ -20,7 +20,7 @@ atol + rtol |y|; for DOP853 the same 5th/3rd-order combination), a step is accep
 member's norm is below 1, and the next step is sized from the largest. So every accepted step
 passes each member's own error test (rtol, atol), as a single run's steps do, and is sized for the
 member that needs the smallest; a member is as accurate as when it runs alone, or more
-(tests/test_ensemble.py checks the norms block by block, and a hard member among easy ones).
+(tests/simulate/test_ensemble.py checks the norms block by block, and a hard member among easy ones).
 
 *Failures.* A member that fails (a singular matrix in a stage, a state that is not finite, leaving
 the domain of the equations, a step size that collapses because of it) is recorded as failed with
@@ -40,8 +40,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from scipy import integrate as _scipy
 
-from ..errors import Problem
 from .driver import SimResult, _reason
+from .initial import member_initial_states, member_label  # noqa: F401 (public here too)
 from .driver import integrate as integrate_one
 from .stepdrift import StepDrift
 from .system import SimSystem
@@ -50,43 +50,9 @@ __all__ = ["EnsembleResult", "integrate_ensemble", "member_initial_states", "mem
            "batched_solver", "ERROR_CONTROL"]
 
 BATCHED_METHODS = ("RK45", "RK23", "DOP853")
-MAX_MEMBER_PROBLEMS = 10          # problems listed member by member; the rest are counted
 ERROR_CONTROL = ("shared steps; each member's error in its own norm (RMS over its components, scaled by "
                  "atol + rtol |y|), a step accepted only if every member's norm is below 1, the next step "
                  "sized for the largest: every member meets rtol/atol at every step as a single run would")
-
-
-def member_label(spec, j) -> str:
-    """'dot(phi) = 2.5' for a grid member (its grid values), 'member 3' for a list's."""
-    ens = spec.ensemble or {}
-    if ens.get("kind") == "grid":
-        m = spec.members[j]
-        return ", ".join(f"{k} = {m[k]:.6g}" for k, _ in ens["axes"])
-    return f"member {j}"
-
-
-# -- initial states -----------------------------------------------------------------------------
-def member_initial_states(problem, spec, *, file="", where="initial"):
-    """(X0: members x 2n, [Problem]): each member's initial state solved as a single simulation's
-    (nhstudy.simulate.initial.initial_problems), its problems located at ``where[j]`` (a list) or at
-    ``where`` naming the member (a grid)."""
-    from .initial import initial_problems
-    grid = (spec.ensemble or {}).get("kind") == "grid"
-    X0, found, bad = [], [], 0
-    for j, initial in enumerate(spec.members):
-        w = where if grid else f"{where}[{j}]"
-        x0, ps = initial_problems(problem, initial, project=spec.project, file=file, where=w, line=spec.line)
-        X0.append(x0)
-        if ps:
-            bad += 1
-            if bad <= MAX_MEMBER_PROBLEMS:
-                prefix = f"member {j} of the grid ({member_label(spec, j)}): " if grid else ""
-                found += [Problem(p.file, p.path, prefix + p.message, p.line) for p in ps]
-    if bad > MAX_MEMBER_PROBLEMS:
-        found.append(Problem(file, where, f"{bad - MAX_MEMBER_PROBLEMS} more of the {len(spec.members)} members "
-                                          f"have problems ({bad} in all; the first {MAX_MEMBER_PROBLEMS} are "
-                                          f"listed); expected initial states that can be solved", spec.line))
-    return np.array(X0, dtype=float).reshape(len(spec.members), 2 * problem.n), found
 
 
 # -- the batched solvers ------------------------------------------------------------------------
@@ -217,8 +183,8 @@ class EnsembleResult:
 
 def integrate_ensemble(problem, spec, X0, *, progress=None, max_steps=None, wall_seconds=None) -> EnsembleResult:
     """Integrate every member of the ensemble ``spec`` from the rows of ``X0`` (members x 2n)."""
-    from ..derive.budget import stage_seconds
-    from ..study import MAX_STEPS
+    from ..input.budget import stage_seconds
+    from ..core.limits import MAX_STEPS
     started = time.perf_counter()
     max_steps = MAX_STEPS if max_steps is None else max_steps
     wall_seconds = stage_seconds() if wall_seconds is None else wall_seconds
@@ -267,6 +233,156 @@ def _domain_rows(system, t, X):
     return {int(i): system.domain_violation(t, X[i]) for i in np.flatnonzero(bad.any(axis=1))}
 
 
+def _start_members(t0, Y0):
+    """The members' records at the start; those whose initial state is not finite fail there.
+    Returns (members, the indices of the others)."""
+    M = Y0.shape[0]
+    mem = [_Member(t0, Y0[j].copy()) for j in range(M)]
+    for j in range(M):
+        if not np.all(np.isfinite(Y0[j])):
+            mem[j].fail(t0, None, f"the initial state is not finite (while setting up the solver at t = {t0:g})")
+    active = np.array([j for j in range(M) if mem[j].status == "ok"], dtype=int)
+    return mem, active
+
+
+def _make_solver(cls, batch, spec, mem, active, t, Y, t1, d):
+    """A batched solver from the state rows ``Y`` at ``t``; its evaluations are counted to every
+    active member."""
+    calls = batch.calls
+    with np.errstate(all="ignore"):
+        s = cls(batch.F, t, np.ascontiguousarray(Y).ravel(), t1, members=len(Y), dim=d, rtol=spec.rtol,
+                atol=spec.atol, max_step=np.inf if spec.max_step is None else spec.max_step)
+    for j in active:
+        mem[j].nfev += batch.calls - calls
+    return s
+
+
+def _drop(mem, active, rows, t, Y, message):
+    """Fail the members at ``rows`` of ``active`` (state ``Y[r]`` at ``t``, why ``message(r)``);
+    returns the members left."""
+    for r in rows:
+        mem[active[r]].fail(t, None if Y is None else Y[r], message(r))
+    return np.delete(active, rows)
+
+
+def _drop_rows(mem, active, rows, t, Y, message):
+    """:func:`_drop` the members at ``rows``; returns the members left and their rows of ``Y``."""
+    keep = [r for r in range(active.size) if r not in rows]
+    active = _drop(mem, active, rows, t, Y, message)
+    return active, Y[keep]
+
+
+def _start_solver(cls, batch, spec, mem, active, restart_t, restart_Y, t1, d):
+    """(solver, active, restart_Y): a solver (re)started at ``restart_t`` from ``restart_Y``, or
+    None with the members that fail there (it cannot start, or they are singular there) dropped."""
+    try:
+        batch.singular.clear()
+        solver = _make_solver(cls, batch, spec, mem, active, restart_t, restart_Y, t1, d)
+    except Exception as exc:  # noqa: BLE001 - a batch that cannot start: its members fail
+        msg = f"{_reason(exc)} (while setting up the solver at t = {restart_t:g})"
+        bad = sorted(batch.singular) or list(range(active.size))
+        active, restart_Y = _drop_rows(mem, active, bad, restart_t, restart_Y, lambda r: batch.singular.get(r, msg))
+        return None, active, restart_Y
+    if batch.singular:       # singular at the (re)start state: those members fail there
+        rows = sorted(batch.singular)
+        active, restart_Y = _drop_rows(mem, active, rows, restart_t, restart_Y,
+                                       lambda r: f"{batch.singular[r]} at t = {restart_t:.6g}")
+        return None, active, restart_Y
+    return solver, active, restart_Y
+
+
+def _stop_at_limit(mem, active, solver, steps, max_steps, wall_seconds, d):
+    """Every active member fails where the batch reached the step or wall-time limit; returns the
+    members left (none)."""
+    msg = (f"stopped at t = {solver.t:.6g} after {steps} steps, the limit of one simulation; a larger "
+           f"step (or t_end) may be meant" if steps >= max_steps else
+           f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall time, the limit of one "
+           f"simulation (--time-limit)")
+    Y = solver.y.reshape(-1, d)
+    limited = steps < max_steps           # the wall time: depends on the machine, never reused
+    for j in active:
+        mem[j].wall_limited = limited
+    return _drop(mem, active, list(range(active.size)), solver.t, Y, lambda r: msg)
+
+
+def _attempt_step(solver, batch, mem, active, d):
+    """One step of the batch; returns (t_prev, Y_prev, message): where it started and, if it
+    raised, why (the solver is then marked failed)."""
+    t_prev, Y_prev = solver.t, solver.y.reshape(-1, d).copy()
+    batch.singular.clear()
+    calls = batch.calls
+    try:
+        with np.errstate(all="ignore"):
+            message = solver.step()
+    except Exception as exc:  # noqa: BLE001 - what stops a step stops the members it names
+        message = f"{_reason(exc)} in the step from t = {t_prev:.6g}"
+        solver.status = "failed"
+    for j in active:
+        mem[j].nfev += batch.calls - calls
+    return t_prev, Y_prev, message
+
+
+def _failed_step(spec, solver, mem, active, t_prev, Y_prev, message):
+    """The solver failed in the step from ``t_prev``: the members whose norm failed are dropped and
+    the others go on (returns the members left and their rows of ``Y_prev``), or, if none or all
+    of them did, all fail (returns the members left and None)."""
+    norms = getattr(solver, "member_norms", np.full(active.size, np.nan))
+    culprits = [int(r) for r in np.flatnonzero(~(norms < 1))] if len(norms) == active.size else []
+    msg = f"{spec.method} stopped at t = {solver.t:.6g}: {message}"
+    if not culprits or len(culprits) == active.size:
+        return _drop(mem, active, list(range(active.size)), t_prev, Y_prev, lambda r: msg), None
+    return _drop_rows(mem, active, culprits, t_prev, Y_prev, lambda r: msg + " (the other members go on)")
+
+
+def _bad_rows(system, solver, Y, t_prev):
+    """{row: (state or None, why)} of the members whose state after the step is not finite or left
+    the domain of the equations."""
+    bad = {}
+    for r in np.flatnonzero(~np.all(np.isfinite(Y), axis=1)):
+        bad[int(r)] = (None, f"the state became NaN or infinite in the step from t = {t_prev:.6g}")
+    for r, why in _domain_rows(system, solver.t, np.nan_to_num(Y[:, :-1])).items():
+        if r not in bad and why:
+            bad[r] = (Y[r], f"{why} at t = {solver.t:.6g}")
+    return bad
+
+
+def _record_step(solver, drift, mem, active, good, Y, grid, k, d):
+    """The accepted step for the members at rows ``good``: their drift, step count and the samples
+    up to ``solver.t``; returns the next sample's index."""
+    drift.update(solver.t, Y[good], rows=active[good])
+    for r in good:
+        mem[active[r]].steps += 1
+    dense = None
+    while k < len(grid) and grid[k] <= solver.t:
+        if grid[k] < solver.t:
+            if dense is None:
+                dense = solver.dense_output()
+            Yk = dense(grid[k]).reshape(-1, d)
+        else:
+            Yk = Y
+        for r in good:
+            mem[active[r]].ts.append(float(grid[k]))
+            mem[active[r]].ys.append(np.array(Yk[r]))
+        k += 1
+    return k
+
+
+def _member_results(spec, mem, drift, wall):
+    """Each member's SimResult."""
+    M = len(mem)
+    results = []
+    for j, m in enumerate(mem):
+        Y = np.array(m.ys)
+        r = SimResult(f"{spec.name}[{j}]", spec.method, m.status, m.message, np.array(m.ts), Y[:, :-1], Y[:, -1],
+                      nfev=m.nfev, nsteps=m.steps, wall_s=wall / M, t_stopped=m.t_stopped, stabilize="none")
+        r.extra["steps"] = m.steps
+        r.extra["step_drift"] = drift.record(j)
+        if m.wall_limited:
+            r.extra["wall_limited"] = True
+        results.append(r)
+    return results
+
+
 def _batched(problem, spec, X0, progress, max_steps, wall_seconds, started):
     M, n = X0.shape[0], problem.n
     d = 2 * n + 1
@@ -275,116 +391,41 @@ def _batched(problem, spec, X0, progress, max_steps, wall_seconds, started):
     batch = _BatchF(problem, system)
     cls = batched_solver(spec.method)
     Y0 = np.hstack((X0, np.zeros((M, 1))))
-    mem = [_Member(t0, Y0[j].copy()) for j in range(M)]
     drift = StepDrift(problem, t0, X0)
-    active = np.arange(M)
-    for j in range(M):
-        if not np.all(np.isfinite(Y0[j])):
-            mem[j].fail(t0, None, f"the initial state is not finite (while setting up the solver at t = {t0:g})")
-    active = np.array([j for j in range(M) if mem[j].status == "ok"], dtype=int)
+    mem, active = _start_members(t0, Y0)
     grid = np.linspace(t0, t1, spec.samples)
     k = 1
     steps = 0
     last_report = 0.0
-
-    def make(t, Y):
-        calls = batch.calls
-        with np.errstate(all="ignore"):
-            s = cls(batch.F, t, np.ascontiguousarray(Y).ravel(), t1, members=len(Y), dim=d, rtol=spec.rtol,
-                    atol=spec.atol, max_step=np.inf if spec.max_step is None else spec.max_step)
-        for j in active:
-            mem[j].nfev += batch.calls - calls
-        return s
-
-    def drop(rows, t, Y, message):
-        for r in rows:
-            mem[active[r]].fail(t, None if Y is None else Y[r], message(r))
-        return np.delete(active, rows)
-
     solver = None
     restart_t, restart_Y = t0, Y0[active]        # where a (re)started solver begins
     while active.size:
         if solver is None:
-            try:
-                batch.singular.clear()
-                solver = make(restart_t, restart_Y)
-            except Exception as exc:  # noqa: BLE001 - a batch that cannot start: its members fail
-                msg = f"{_reason(exc)} (while setting up the solver at t = {restart_t:g})"
-                bad = sorted(batch.singular) or list(range(active.size))
-                keep = [r for r in range(active.size) if r not in bad]
-                active = drop(bad, restart_t, restart_Y, lambda r: batch.singular.get(r, msg))
-                restart_Y = restart_Y[keep]
-                continue
-            if batch.singular:       # singular at the (re)start state: those members fail there
-                rows = sorted(batch.singular)
-                keep = [r for r in range(active.size) if r not in rows]
-                active = drop(rows, restart_t, restart_Y, lambda r: f"{batch.singular[r]} at t = {restart_t:.6g}")
-                restart_Y, solver = restart_Y[keep], None
+            solver, active, restart_Y = _start_solver(cls, batch, spec, mem, active, restart_t, restart_Y, t1, d)
+            if solver is None:
                 continue
         if steps >= max_steps or time.perf_counter() - started > wall_seconds:
-            msg = (f"stopped at t = {solver.t:.6g} after {steps} steps, the limit of one simulation; a larger "
-                   f"step (or t_end) may be meant" if steps >= max_steps else
-                   f"stopped at t = {solver.t:.6g} after {wall_seconds:g} s of wall time, the limit of one "
-                   f"simulation (--time-limit)")
-            Y = solver.y.reshape(-1, d)
-            limited = steps < max_steps           # the wall time: depends on the machine, never reused
-            for j in active:
-                mem[j].wall_limited = limited
-            active = drop(list(range(active.size)), solver.t, Y, lambda r: msg)
+            active = _stop_at_limit(mem, active, solver, steps, max_steps, wall_seconds, d)
             break
-        t_prev, Y_prev = solver.t, solver.y.reshape(-1, d).copy()
-        batch.singular.clear()
-        calls = batch.calls
-        try:
-            with np.errstate(all="ignore"):
-                message = solver.step()
-        except Exception as exc:  # noqa: BLE001 - what stops a step stops the members it names
-            message = f"{_reason(exc)} in the step from t = {t_prev:.6g}"
-            solver.status = "failed"
-        for j in active:
-            mem[j].nfev += batch.calls - calls
+        t_prev, Y_prev, message = _attempt_step(solver, batch, mem, active, d)
         if batch.singular:           # a member's matrix was singular in a stage: it fails, the rest go on
             rows = sorted(batch.singular)
-            keep = [r for r in range(active.size) if r not in rows]
-            active = drop(rows, t_prev, Y_prev, lambda r: f"{batch.singular[r]} in the step from t = {t_prev:.6g}")
-            solver, restart_t, restart_Y = None, t_prev, Y_prev[keep]
+            active, restart_Y = _drop_rows(mem, active, rows, t_prev, Y_prev,
+                                           lambda r: f"{batch.singular[r]} in the step from t = {t_prev:.6g}")
+            solver, restart_t = None, t_prev
             continue
         if solver.status == "failed":
-            norms = getattr(solver, "member_norms", np.full(active.size, np.nan))
-            culprits = [int(r) for r in np.flatnonzero(~(norms < 1))] if len(norms) == active.size else []
-            msg = f"{spec.method} stopped at t = {solver.t:.6g}: {message}"
-            if not culprits or len(culprits) == active.size:
-                active = drop(list(range(active.size)), t_prev, Y_prev, lambda r: msg)
+            active, restart_Y = _failed_step(spec, solver, mem, active, t_prev, Y_prev, message)
+            if restart_Y is None:
                 break
-            keep = [r for r in range(active.size) if r not in culprits]
-            active = drop(culprits, t_prev, Y_prev, lambda r: msg + " (the other members go on)")
-            solver, restart_t, restart_Y = None, t_prev, Y_prev[keep]
+            solver, restart_t = None, t_prev
             continue
         steps += 1
         Y = solver.y.reshape(-1, d)
-        bad = {}
-        for r in np.flatnonzero(~np.all(np.isfinite(Y), axis=1)):
-            bad[int(r)] = (None, f"the state became NaN or infinite in the step from t = {t_prev:.6g}")
-        for r, why in _domain_rows(system, solver.t, np.nan_to_num(Y[:, :-1])).items():
-            if r not in bad and why:
-                bad[r] = (Y[r], f"{why} at t = {solver.t:.6g}")
+        bad = _bad_rows(system, solver, Y, t_prev)
         good = np.array([r for r in range(active.size) if r not in bad], dtype=int)
         if good.size:
-            drift.update(solver.t, Y[good], rows=active[good])
-            for r in good:
-                mem[active[r]].steps += 1
-            dense = None
-            while k < len(grid) and grid[k] <= solver.t:
-                if grid[k] < solver.t:
-                    if dense is None:
-                        dense = solver.dense_output()
-                    Yk = dense(grid[k]).reshape(-1, d)
-                else:
-                    Yk = Y
-                for r in good:
-                    mem[active[r]].ts.append(float(grid[k]))
-                    mem[active[r]].ys.append(np.array(Yk[r]))
-                k += 1
+            k = _record_step(solver, drift, mem, active, good, Y, grid, k, d)
         if bad:
             for r, (y, why) in bad.items():
                 mem[active[r]].fail(t_prev if y is None else solver.t, Y_prev[r] if y is None else y, why)
@@ -398,16 +439,7 @@ def _batched(problem, spec, X0, progress, max_steps, wall_seconds, started):
             last_report = solver.t
             progress((solver.t - t0) / (t1 - t0))
     wall = time.perf_counter() - started
-    results = []
-    for j, m in enumerate(mem):
-        Y = np.array(m.ys)
-        r = SimResult(f"{spec.name}[{j}]", spec.method, m.status, m.message, np.array(m.ts), Y[:, :-1], Y[:, -1],
-                      nfev=m.nfev, nsteps=m.steps, wall_s=wall / M, t_stopped=m.t_stopped, stabilize="none")
-        r.extra["steps"] = m.steps
-        r.extra["step_drift"] = drift.record(j)
-        if m.wall_limited:
-            r.extra["wall_limited"] = True
-        results.append(r)
+    results = _member_results(spec, mem, drift, wall)
     if progress is not None:
         progress(1.0)
     return EnsembleResult(spec.name, spec.method, results, "batched",

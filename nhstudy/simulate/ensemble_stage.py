@@ -98,13 +98,13 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     """(record, checks, (label, (t, err))) of the ensemble ``spec``; the members' results are kept in
     ``ctx.simulations[spec.name]["ensemble"]``."""
     from ..cache.stages import through, through_figures
-    from ..checks import constraint_drift, energy_drift, multipliers_along
+    from ..checks.drift import constraint_drift, energy_drift, multipliers_along
     from .ensemble import EnsembleResult, integrate_ensemble
     state = ctx.simulations[spec.name]
     problem, X0 = state["problem"], state["members"]
     head = f"{spec.name}: an ensemble of {len(X0)} initial states ({spec.method}, t_end = {spec.t_end:g})"
 
-    from ..limits import stage_seconds
+    from ..core.limits import stage_seconds
     limit = stage_seconds()                      # --time-limit: the whole stage, integration, drift and CSV
     deadline = time.perf_counter() + limit
 
@@ -138,7 +138,7 @@ def simulate_ensemble(ctx, spec, progress, staging, timed, note):
     rec = ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note)
     t_fig = time.perf_counter()
     if ctx.draw:
-        from ..plots import ensemble_figures
+        from .plots import ensemble_figures
         idx = rec["ensemble"]["plotted_index"]
         stages = getattr(ctx, "stages", None)
         figures = through_figures(
@@ -172,8 +172,54 @@ def _num(v):
     return v if np.isfinite(v) else None
 
 
+def _member_entries(spec, problem, X0, members, series):
+    """The record's ``ensemble.member``: each member's given and solved initial values, status, drift
+    and steps."""
+    from .ensemble import member_label
+    per = []
+    for j, (r, s) in enumerate(zip(members, series)):
+        per.append({"index": j, "label": member_label(spec, j), "given": dict(spec.members[j]),
+                    "initial": dict(zip(problem.state_names, map(float, X0[j]))), "status": r.status,
+                    "message": r.message or "reached t_end", "t_stop": float(r.t[-1]), "nsteps": r.nsteps,
+                    "nfev": r.nfev, "energy_drift": _num(s[5]), "constraint_drift": _num(s[6]["max"])})
+    return per
+
+
+def _final_spread(problem, done):
+    """{state entry: min, max, mean, std} of the final states of the members ``done``."""
+    spread = {}
+    if done:
+        F = np.array([r.X[-1] for r in done])
+        for i, name in enumerate(problem.state_names):
+            col = F[:, i]
+            spread[name] = {"min": _num(col.min()), "max": _num(col.max()), "mean": _num(col.mean()),
+                            "std": _num(col.std())}
+    return spread
+
+
+def _ensemble_entry(spec, problem, ens, worst, failed, idx, spread, done, per):
+    """The record's ``ensemble``: how the members were given and integrated, and each member's
+    entry (``done``: how many members reached t_end)."""
+    M = len(ens.members)
+    ensemble = {"members": M, "kind": (spec.ensemble or {}).get("kind", "list"), "integration": ens.mode,
+                "integration_note": ens.note, "worst_member": worst,
+                "representative": "the single-motion keys (initial, energy_initial, work_final, energy_growth, "
+                                  "t_stopped) are those of worst_member: the first failed member, or else the "
+                                  "one with the largest energy drift",
+                "failed_members": failed, "plotted": problem.state_names[idx], "plotted_index": idx,
+                "final_spread": spread, "final_spread_over": done, "member": per}
+    if (spec.ensemble or {}).get("kind") == "grid":
+        ensemble["axes"] = {k: list(v) for k, v in spec.ensemble["axes"]}
+        ensemble["order"] = ("the product of the axes, in the order written, the last axis varying fastest "
+                             "(member index = row-major index over the axes)")
+    if ens.mode == "batched":
+        ensemble["error_control"] = ens.extra.get("error_control")
+        ensemble["batch_evaluations"] = ens.batch_calls
+    return ensemble
+
+
 def ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note):
-    from ..checks import energy_growth
+    from ..checks.drift import energy_growth
     from .ensemble import member_label
     from .stepdrift import drift_where
     members = ens.members
@@ -193,20 +239,9 @@ def ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note):
         v = np.asarray(values, dtype=float)
         return None if (v.size == 0 or np.any(np.isnan(v))) else _num(np.max(v))
 
-    per = []
-    for j, (r, s) in enumerate(zip(members, series)):
-        per.append({"index": j, "label": member_label(spec, j), "given": dict(spec.members[j]),
-                    "initial": dict(zip(problem.state_names, map(float, X0[j]))), "status": r.status,
-                    "message": r.message or "reached t_end", "t_stop": float(r.t[-1]), "nsteps": r.nsteps,
-                    "nfev": r.nfev, "energy_drift": _num(s[5]), "constraint_drift": _num(s[6]["max"])})
+    per = _member_entries(spec, problem, X0, members, series)
     done = [r for r in members if r.ok]
-    spread = {}
-    if done:
-        F = np.array([r.X[-1] for r in done])
-        for i, name in enumerate(problem.state_names):
-            col = F[:, i]
-            spread[name] = {"min": _num(col.min()), "max": _num(col.max()), "mean": _num(col.mean()),
-                            "std": _num(col.std())}
+    spread = _final_spread(problem, done)
     if failed:
         first = members[failed[0]]
         message = (f"{len(failed)} of {M} members failed; the first, member {failed[0]} "
@@ -238,19 +273,5 @@ def ensemble_record(spec, problem, X0, ens, series, rel_csv, timed, note):
         rec["energy_note"] = note
     if failed:
         rec["t_stopped"] = members[failed[0]].t_stopped
-    ensemble = {"members": M, "kind": (spec.ensemble or {}).get("kind", "list"), "integration": ens.mode,
-                "integration_note": ens.note, "worst_member": worst,
-                "representative": "the single-motion keys (initial, energy_initial, work_final, energy_growth, "
-                                  "t_stopped) are those of worst_member: the first failed member, or else the "
-                                  "one with the largest energy drift",
-                "failed_members": failed, "plotted": problem.state_names[idx], "plotted_index": idx,
-                "final_spread": spread, "final_spread_over": len(done), "member": per}
-    if (spec.ensemble or {}).get("kind") == "grid":
-        ensemble["axes"] = {k: list(v) for k, v in spec.ensemble["axes"]}
-        ensemble["order"] = ("the product of the axes, in the order written, the last axis varying fastest "
-                             "(member index = row-major index over the axes)")
-    if ens.mode == "batched":
-        ensemble["error_control"] = ens.extra.get("error_control")
-        ensemble["batch_evaluations"] = ens.batch_calls
-    rec["ensemble"] = ensemble
+    rec["ensemble"] = _ensemble_entry(spec, problem, ens, worst, failed, idx, spread, len(done), per)
     return rec

@@ -8,11 +8,11 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import qr
 
-from ..errors import InputError, Problem
+from ..core.errors import InputError, Problem
 from ..numeric import SingularSystemError
 from .system import holonomic_rows, project_state
 
-__all__ = ["initial_state", "initial_problems", "simulation_initial_states"]
+__all__ = ["initial_state", "initial_problems", "simulation_initial_states", "member_initial_states", "member_label"]
 
 TOL = 1e-9
 
@@ -174,7 +174,6 @@ def simulation_initial_states(study, equations, compile_problem, base=None):
     for i, spec in enumerate(study.simulations):
         p = shared.with_parameters(spec.parameters) if spec.parameters else base
         if spec.members:
-            from .ensemble import member_initial_states
             X0, found = member_initial_states(p, spec, file=study.path, where=f"simulations[{i}].initial")
             issues += found
             states[spec.name] = {"problem": p, "x0": X0[0], "members": X0}
@@ -184,3 +183,38 @@ def simulation_initial_states(study, equations, compile_problem, base=None):
         issues += found
         states[spec.name] = {"problem": p, "x0": x0}
     return states, issues
+
+
+# -- an ensemble's members -----------------------------------------------------------------------
+MAX_MEMBER_PROBLEMS = 10          # problems listed member by member; the rest are counted
+
+
+def member_label(spec, j) -> str:
+    """'dot(phi) = 2.5' for a grid member (its grid values), 'member 3' for a list's."""
+    ens = spec.ensemble or {}
+    if ens.get("kind") == "grid":
+        m = spec.members[j]
+        return ", ".join(f"{k} = {m[k]:.6g}" for k, _ in ens["axes"])
+    return f"member {j}"
+
+
+def member_initial_states(problem, spec, *, file="", where="initial"):
+    """(X0: members x 2n, [Problem]): each member's initial state solved as a single simulation's
+    (nhstudy.simulate.initial.initial_problems), its problems located at ``where[j]`` (a list) or at
+    ``where`` naming the member (a grid)."""
+    grid = (spec.ensemble or {}).get("kind") == "grid"
+    X0, found, bad = [], [], 0
+    for j, initial in enumerate(spec.members):
+        w = where if grid else f"{where}[{j}]"
+        x0, ps = initial_problems(problem, initial, project=spec.project, file=file, where=w, line=spec.line)
+        X0.append(x0)
+        if ps:
+            bad += 1
+            if bad <= MAX_MEMBER_PROBLEMS:
+                prefix = f"member {j} of the grid ({member_label(spec, j)}): " if grid else ""
+                found += [Problem(p.file, p.path, prefix + p.message, p.line) for p in ps]
+    if bad > MAX_MEMBER_PROBLEMS:
+        found.append(Problem(file, where, f"{bad - MAX_MEMBER_PROBLEMS} more of the {len(spec.members)} members "
+                                          f"have problems ({bad} in all; the first {MAX_MEMBER_PROBLEMS} are "
+                                          f"listed); expected initial states that can be solved", spec.line))
+    return np.array(X0, dtype=float).reshape(len(spec.members), 2 * problem.n), found

@@ -4,7 +4,7 @@ A solver's steps are where it actually computed the motion; samples between them
 dense output. A drift peak between two samples (few samples, an energy error that oscillates) is
 missed by the samples but not by the steps. The driver calls :meth:`StepDrift.update` with the
 state after each accepted step (after a projection, when the simulation projects: the state the
-integration continues from); the figures are the same as nhstudy.checks computes at samples:
+integration continues from); the figures are the same as nhstudy.checks.drift computes at samples:
 
     energy     |E(t) - E(0) - W(t)| / max(1, |E(0)|)
     position   max |phi(q, t)| over the kept holonomic constraints

@@ -233,7 +233,7 @@ class SimSystem:
         previous = getattr(self, "_domain_last", None) if step else None
         if step:
             self._domain_last = (float(t), vals)
-        from ..expr import to_text
+        from ..input.expr import to_text
         for i, ((e, kind), v) in enumerate(zip(self._domain, vals)):
             if not np.isfinite(v):
                 return f"left the domain of the equations: {to_text(e)} is not finite"

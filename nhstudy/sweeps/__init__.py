@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..limits import capped_seconds
+from ..core.limits import capped_seconds
 from .engine import dask_available, run_chunks
 from .spec import EquilibriumSweep, MonteCarloSweep, parse_sweeps
 
@@ -73,8 +73,7 @@ def _key(ctx, sweep) -> str:
     from ..cache import code_fingerprint
     doc = {"system": ctx.model.sha256, "parameters": ctx.model.parameter_values,
            "sweep": _describe(ctx, sweep), "seed": ctx.seed, "nhstudy": __version__,
-           "code": code_fingerprint(("expr.py", "model.py", "bodies", "derive", "numeric", "equilibria", "simulate",
-                                     "sweeps"))}
+           "code": code_fingerprint(("input", "derive", "numeric", "equilibria", "simulate", "sweeps"))}
     return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()).hexdigest()
 
 

@@ -6,7 +6,7 @@
     max(EXPR), min(EXPR), mean(EXPR)
     + - * / **, numbers, parentheses, and one comparison (< <= > >=) giving true or false
 
-EXPR is an expression of the state in nhstudy's expression language (parsed by nhstudy.expr.parse:
+EXPR is an expression of the state in nhstudy's expression language (parsed by nhstudy.input.expr.parse:
 nothing is executed); the outer language is walked through its own allow-list the same way.
 """
 from __future__ import annotations
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..claims.trajectory import first_sign_change
-from ..expr import ExprError, parse
+from ..input.expr import ExprError, parse
 
 __all__ = ["Record", "parse_record", "FUNCTIONS"]
 

@@ -20,9 +20,9 @@ import math
 import re
 from dataclasses import dataclass, field
 
-from ..errors import did_you_mean
-from ..expr import ExprError
-from ..limits import MAX_STAGE_SECONDS
+from ..core.errors import did_you_mean
+from ..input.expr import ExprError
+from ..core.limits import MAX_STAGE_SECONDS
 from .records import parse_record
 
 __all__ = ["EquilibriumSweep", "MonteCarloSweep", "parse_sweeps", "MAX_GRID_POINTS", "MAX_SAMPLES"]
@@ -245,7 +245,7 @@ def _montecarlo(P, item, where, name, model, simulations, limit):
 def _unknown(rec, model) -> list:
     if model is None:
         return []
-    from ..expr import is_velocity, velocity_of
+    from ..input.expr import is_velocity, velocity_of
     known = set(model.coordinates) | {p.name for p in model.parameters} | {"t"} | set(model.invariants)
     q = model.quantities
     out = []

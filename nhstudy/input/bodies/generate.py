@@ -1,0 +1,368 @@
+"""From a validated BodiesSpec to what a hand-written system file would say: T, V, the constraints,
+the generalized forces, plus the mass elements the fast derivation uses.
+
+    T   = sum over bodies of m/2 v.v + 1/2 w.I.w       (particles: m/2 v.v)
+    V   = - sum m g . r_G                              (gravity: {vector, frame})
+    rolling at P:     the material point of the body at P has zero velocity along the plane
+                      (nonholonomic rows); with a shape, P is the computed contact point and its
+                      height above the plane is a holonomic constraint (dropped when the
+                      coordinates satisfy it by construction)
+    knife_edge at P:  the material point at P has no velocity along the body-fixed direction
+    contact:          the shape's contact point stays on the plane (holonomic only)
+    loads:            Q_j = F . dv_P/d dot(q_j)  and  tau . dw/d dot(q_j)
+
+Checks that need numbers (mass > 0, inertia positive semi-definite with the triangle inequality,
+a point contact lying on its plane, a contact point that does not move off it) use the system
+file's parameter values and random configurations; each failure is a located input problem.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import sympy as sp
+
+from ..zero import numerically_zero
+from ..budget import fast_ops
+from ..expr import ExprError, sym, to_text, vel
+from .elements import MassElement
+from .kinematics import Tree
+from .shapes import contact_offset
+from .spec import INERTIAL
+
+__all__ = ["Generated", "generate"]
+
+TANGENTS = {0: ((0, 1, 0), (0, 0, 1), "y", "z"), 1: ((0, 0, 1), (1, 0, 0), "z", "x"),
+            2: ((1, 0, 0), (0, 1, 0), "x", "y")}
+
+
+@dataclass(frozen=True)
+class Generated:
+    kinetic: sp.Expr
+    potential: sp.Expr
+    holonomic: tuple          # ((name, expr, eliminate, where), ...)
+    nonholonomic: tuple       # ((name, expr), ...)
+    forces: dict              # coordinate -> generalized force
+    elements: tuple           # MassElement, ...
+    description: dict = field(default_factory=dict)   # plain data for derive/report
+
+
+class _Check:
+    def __init__(self, P, values):
+        self.P, self.values = P, values
+
+    def zero(self, expr, seed=0):
+        return numerically_zero(expr, self.values, samples=5, seed=seed)
+
+    def number(self, expr):
+        try:
+            return float(sp.sympify(expr).xreplace(self.values))
+        except (TypeError, ValueError):
+            return None
+
+
+def _smallest(tree, vec, frames):
+    """(frame, components) of ``vec`` in the frame among ``frames`` with the fewest operations."""
+    best = None
+    for f in frames:
+        comps = tree.components(vec, f)
+        ops = sum(fast_ops(c) for c in comps)
+        if best is None or ops < best[0]:
+            best = (ops, f, comps)
+    return best[1], best[2]
+
+
+def _ancestors(spec, frame):
+    out, by = [frame], {f.name: f for f in spec.frames}
+    while out[-1] != INERTIAL:
+        out.append(by[out[-1]].parent)
+    return out
+
+
+def _rigid(tree, body, chk, values):
+    spec = tree.spec
+    chain = _ancestors(spec, body.frame)
+    # the inertia in the body frame (given in a frame fixed in the body)
+    I = sp.Matrix(body.inertia)
+    if body.inertia_frame != body.frame:
+        rel = tree.frames[body.inertia_frame].ang_vel_in(tree.frames[body.frame])
+        if any(not chk.zero(c).zero for c in tree.components(rel, body.frame)):
+            chk.P.add(f"{body.where}.inertia.frame", f"the frame '{body.inertia_frame}' turns relative to the body's "
+                                                    f"frame '{body.frame}'; give the inertia in a frame fixed in the "
+                                                    f"body")
+            return None
+        D = tree.relative_rotation(body.frame, body.inertia_frame)
+        I = D * I * D.T
+    _check_inertia(chk, body, I)
+    # rotation: the highest frame of the chain in which the inertia is still constant
+    w = tree.angular_velocity(body.frame)
+    candidates = [(body.frame, I)]
+    at_rest = {s: 0 for s in tree.configuration_symbols()}
+    for f in chain[1:]:
+        D = tree.relative_rotation(f, body.frame)
+        If = D * I * D.T
+        if any(not chk.zero(e - e.xreplace(at_rest)).zero for e in If if e.free_symbols & set(at_rest)):
+            break            # the inertia turns in this frame: keep the last frame where it is constant
+        candidates.append((f, If.xreplace(at_rest)))
+    rot_frame, rot_comps = _smallest(tree, w, [f for f, _ in candidates])
+    I_rot = dict(candidates)[rot_frame]
+    vel_frame, v = _smallest(tree, tree.velocity(body.mass_center), chain)
+    return MassElement(
+        name=body.name, kind="rigid_body", mass=body.mass, velocity_frame=vel_frame, velocity=v,
+        velocity_rate=tree.components(tree.angular_velocity(vel_frame), vel_frame),
+        rotation_frame=rot_frame, angular_velocity=rot_comps,
+        rotation_rate=tree.components(tree.angular_velocity(rot_frame), rot_frame),
+        inertia=tuple(tuple(I_rot[i, j] for j in range(3)) for i in range(3)))
+
+
+def _check_inertia(chk, body, I):
+    """Positive semi-definite, and the triangle inequality I1 + I2 >= I3 of the principal moments, at
+    the parameter values: decided on the matrix divided by its largest entry (so that 1e308 neither
+    overflows nor hides the others); entries that are not finite numbers are refused."""
+    try:
+        num = np.array(I.xreplace(chk.values).evalf(), dtype=float)
+    except (TypeError, ValueError):
+        return
+    where = f"{body.where}.inertia"
+    if not np.all(np.isfinite(num)):
+        chk.P.add(where, "is not finite at the parameter values (a number beyond the floats, about 1.8e308); "
+                         "expected moments of inertia that are finite numbers")
+        return
+    scale = float(np.max(np.abs(num)))
+    if scale == 0:
+        return
+    unit = num / scale
+    ev = np.linalg.eigvalsh((unit + unit.T) / 2)
+    big = max(1.0, float(np.max(np.abs(ev))))
+    moments = ", ".join(_moment(x, scale) for x in ev)
+    if ev.min() < -1e-12 * big:
+        chk.P.add(where, f"is not positive semi-definite at the parameter values: its principal moments are "
+                         f"{moments}; moments of inertia cannot be negative")
+    elif ev[0] + ev[1] < ev[2] - 1e-9 * big:
+        chk.P.add(where, f"violates the triangle inequality: the principal moments {moments} "
+                         f"have I1 + I2 < I3, which no rigid body has")
+
+
+def _moment(x, scale) -> str:
+    """x * scale, written without overflowing (3 * 1e308 is written 3*1e+308)."""
+    value = x * scale
+    return f"{value:.6g}" if np.isfinite(value) else f"{x:.6g}*{scale:.6g}"
+
+
+def _particle(tree, part, point_frame):
+    chain = _ancestors(tree.spec, point_frame)
+    vel_frame, v = _smallest(tree, tree.velocity(part.point), chain)
+    return MassElement(name=part.name, kind="particle", mass=part.mass, velocity_frame=vel_frame, velocity=v,
+                       velocity_rate=tree.components(tree.angular_velocity(vel_frame), vel_frame))
+
+
+def _tangents(normal):
+    n = [float(sp.sympify(c)) for c in normal]
+    k = int(np.argmax(np.abs(n)))
+    if sorted(np.abs(n)) == [0.0, 0.0, 1.0]:
+        a, b, na, nb = TANGENTS[k]
+        return (tuple(map(sp.Integer, a)), tuple(map(sp.Integer, b))), (na, nb)
+    e = [0, 0, 0]
+    e[int(np.argmin(np.abs(n)))] = 1
+    nv = sp.Matrix(normal)
+    ev = sp.Matrix(e)
+    t1 = ev - (ev.dot(nv)) * nv
+    t1 = t1 / sp.sqrt(t1.dot(t1))
+    t2 = nv.cross(t1)
+    return (tuple(t1), tuple(t2)), ("t1", "t2")
+
+
+def _contact(tree, c, bodies, chk, hol, nonhol, notes):
+    body = bodies[c.body]
+    r_G = tree.position(body.mass_center)
+    if c.shape is None:
+        r_c = tree.position(c.point)
+    else:
+        sh = c.shape
+        if not _fixed_in_body(tree, chk, body, sh):
+            return
+        frame, axis = _shape_frame(tree, chk, sh)
+        n_vec = tree.vector(c.surface.normal, INERTIAL)
+        n_F = tree.components(n_vec, frame)
+        offset = contact_offset(sh.kind, n_F, sh.size, axis, root=lambda e: _root(e, tree, chk))
+        r_c = tree.position(sh.point) + tree.vector(offset, frame)
+    v_mat = tree.material_velocity(body, r_c - r_G)
+    if c.kind == "knife_edge":
+        d = tree.vector(c.direction, c.direction_frame)
+        nonhol.append((c.name, tree.plain(v_mat.dot(d))))
+        notes.append({"name": c.name, "kind": c.kind, "body": c.body, "rows": [c.name], "holonomic": None})
+        return
+    n_vec = tree.vector(c.surface.normal, INERTIAL)
+    height = sp.expand(tree.plain(r_c.dot(n_vec))) if c.shape is None else tree.plain(r_c.dot(n_vec))
+    height = height - c.surface.offset
+    rows = []
+    hname = None
+    if c.shape is None:
+        test = chk.zero(height)
+        if not test.zero:
+            chk.P.add(f"{c.where}.point", f"the contact point '{c.point}' is not on the plane {c.surface.label}: its "
+                                         f"height above it is {_short(height)}, not 0; place it on the plane by the "
+                                         f"coordinates (such as [x, y, 0] in N), or give the body's shape instead",
+                      line=c.line)
+            return
+    else:
+        test = chk.zero(height, seed=1)
+        if test.zero:
+            detail = "the coordinates keep the contact point on the plane by construction (its height is 0)"
+        else:
+            hname = f"{c.name}_height"
+            hol.append((hname, height, c.eliminate, c.where))
+            detail = f"holonomic {hname}: the contact point's height above the plane is 0"
+        if c.eliminate and test.zero:
+            chk.P.add(f"{c.where}.eliminate", f"the contact's height is 0 by construction of the coordinates, so there "
+                                              f"is nothing to eliminate '{c.eliminate}' from; drop eliminate",
+                      line=c.line)
+            return
+    if c.kind == "rolling":
+        normal_rate = tree.plain(v_mat.dot(n_vec))
+        if c.shape is None and not chk.zero(normal_rate, seed=2).zero:
+            chk.P.add(f"{c.where}.point", f"'{c.point}' is not the point of '{c.body}' that touches the plane: the "
+                                         f"body's material point there moves off the plane (normal velocity "
+                                         f"{_short(normal_rate)}); give the contact point of the body's surface, or its "
+                                         f"shape", line=c.line)
+            return
+        (t1, t2), names = _tangents(c.surface.normal)
+        for t, tn in ((t1, names[0]), (t2, names[1])):
+            row = tree.plain(v_mat.dot(tree.vector(t, INERTIAL)))
+            rows.append(f"{c.name}_{tn}")
+            nonhol.append((f"{c.name}_{tn}", row))
+    notes.append({"name": c.name, "kind": c.kind, "body": c.body, "rows": rows, "holonomic": hname,
+                  "shape": c.shape.kind if c.shape is not None else None,
+                  "detail": None if c.shape is None else detail})
+
+
+def _shape_frame(tree, chk, sh):
+    """(frame, axis there) to compute a contact point in: the shape's own frame, or an ancestor it
+    turns in about its symmetry (any rotation for a sphere; rotations about the axis for a disc), so
+    that the body's spin about that symmetry never enters the contact point."""
+    if sh.kind not in ("sphere", "disc"):
+        return sh.frame, sh.axis
+    at_rest = {s: 0 for s in tree.configuration_symbols()}
+    best = (sh.frame, sh.axis)
+    for f in _ancestors(tree.spec, sh.frame)[1:]:
+        D = tree.relative_rotation(f, sh.frame)
+        if sh.kind == "sphere":
+            best = (f, None)
+            continue
+        a = D * sp.Matrix(sh.axis)
+        if any(not chk.zero(x - x.xreplace(at_rest)).zero for x in a if x.free_symbols & set(at_rest)):
+            break
+        best = (f, tuple(x.xreplace(at_rest) for x in a))
+    return best
+
+
+def _root(expr, tree, chk):
+    """sqrt(expr) of a positive expression; where expr is the square of a small expression c (a disc's
+    |n - (n.e) e|^2 = cos(theta)^2), c itself with the sign it has at the reference configuration
+    (every coordinate 0), so that no Abs enters the equations."""
+    if sp.count_ops(expr) <= 80:
+        s = sp.factor(sp.trigsimp(expr))
+        if s.is_Pow and s.exp == 2:
+            c = s.base
+            rest = chk.number(c.xreplace({x: 0 for x in tree.configuration_symbols()}))
+            if rest is not None and rest != 0:
+                return c if rest > 0 else -c
+        return sp.sqrt(s) if sp.count_ops(s) < sp.count_ops(expr) else sp.sqrt(expr)
+    return sp.sqrt(expr)
+
+
+def _fixed_in_body(tree, chk, body, sh):
+    rel = tree.frames[sh.frame].ang_vel_in(tree.frames[body.frame])
+    if any(not chk.zero(x).zero for x in tree.components(rel, body.frame)):
+        chk.P.add(f"{sh.where}.frame", f"the frame '{sh.frame}' turns relative to the body's frame '{body.frame}'; "
+                                       f"a shape is given in a frame fixed in the body")
+        return False
+    r = tree.position(sh.point) - tree.position(body.mass_center)
+    slip = tree.velocity(sh.point) - tree.material_velocity(body, r)
+    if any(not chk.zero(x).zero for x in tree.components(slip, INERTIAL)):
+        chk.P.add(sh.where, f"the point '{sh.point}' is not fixed in the body '{body.name}': it moves relative to the "
+                            f"body, so it cannot be the centre or vertex of the body's shape")
+        return False
+    return True
+
+
+def _short(expr, limit=160):
+    try:
+        text = to_text(expr)
+    except ExprError:
+        text = str(expr)
+    return text if len(text) <= limit else text[:limit] + " ..."
+
+
+def _loads(tree, spec, coords, bodies):
+    u = [vel(c) for c in coords]
+    Q = {c: sp.Integer(0) for c in coords}
+    for load in spec.loads:
+        if load.kind == "force":
+            v = tree.components(tree.velocity(load.point), load.frame)
+            pairs = [(v, 1)]
+        else:
+            pairs = [(tree.components(tree.angular_velocity(bodies[load.body].frame), load.frame), 1)]
+            if load.reaction:
+                pairs.append((tree.components(tree.angular_velocity(bodies[load.reaction].frame), load.frame), -1))
+        for comps, sign in pairs:
+            for c, uc in zip(coords, u):
+                Q[c] += sign * sum(F * sp.diff(vk, uc) for F, vk in zip(load.vector, comps))
+    return {c: q for c, q in Q.items() if q != 0}
+
+
+def generate(spec, coordinates, parameter_values: dict, P) -> Generated | None:
+    """The generated T, V, constraints and forces of ``spec``; problems go to P (None if any)."""
+    before = len(P.items)
+    values = {sym(k): sp.Float(v) for k, v in parameter_values.items()}
+    chk = _Check(P, values)
+    tree = Tree(spec, coordinates)
+    bodies = {b.name: b for b in spec.bodies}
+    points = {p.name: p for p in spec.points}
+    elements = []
+    for b in spec.bodies:
+        m = chk.number(b.mass)
+        if m is not None and not m > 0:
+            P.add(f"{b.where}.mass", f"is {m:g} at the parameter values; a body's mass must be positive")
+        el = _rigid(tree, b, chk, values)
+        if el is not None:
+            elements.append(el)
+    for part in spec.particles:
+        m = chk.number(part.mass)
+        if m is not None and not m > 0:
+            P.add(f"{part.where}.mass", f"is {m:g} at the parameter values; a particle's mass must be positive")
+        frame = points[part.point].frame if part.point in points else INERTIAL
+        elements.append(_particle(tree, part, frame))
+    T = sum((e.kinetic for e in elements), sp.Integer(0))
+    V = sp.Integer(0)
+    if spec.gravity is not None:
+        g = tree.vector(*spec.gravity)
+        for b in spec.bodies:
+            V -= b.mass * tree.plain(g.dot(tree.position(b.mass_center)))
+        for part in spec.particles:
+            V -= part.mass * tree.plain(g.dot(tree.position(part.point)))
+    hol, nonhol, notes = [], [], []
+    for c in spec.contacts:
+        _contact(tree, c, bodies, chk, hol, nonhol, notes)
+    forces = _loads(tree, spec, coordinates, bodies)
+    if len(P.items) > before:
+        return None
+    description = {
+        "frames": [{"name": f.name, "parent": f.parent,
+                    "rotations": [{"axis": [to_text(a) for a in ax], "angle": to_text(an)} for ax, an in f.rotations]}
+                   for f in spec.frames],
+        "points": [{"name": p.name, "from": p.origin, "frame": p.frame, "position": [to_text(x) for x in p.position]}
+                   for p in spec.points],
+        "bodies": [{"name": b.name, "frame": b.frame, "mass_center": b.mass_center, "mass": to_text(b.mass),
+                    "inertia": [[to_text(x) for x in row] for row in b.inertia], "inertia_frame": b.inertia_frame}
+                   for b in spec.bodies],
+        "particles": [{"name": p.name, "point": p.point, "mass": to_text(p.mass)} for p in spec.particles],
+        "gravity": None if spec.gravity is None else {"vector": [to_text(x) for x in spec.gravity[0]],
+                                                      "frame": spec.gravity[1]},
+        "contacts": notes,
+        "loads": [{"kind": ld.kind, "vector": [to_text(x) for x in ld.vector], "frame": ld.frame,
+                   "point": ld.point, "body": ld.body, "reaction": ld.reaction} for ld in spec.loads],
+    }
+    return Generated(kinetic=T, potential=V, holonomic=tuple(hol), nonholonomic=tuple(nonhol), forces=forces,
+                     elements=tuple(elements), description=description)
+

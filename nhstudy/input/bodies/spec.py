@@ -1,0 +1,700 @@
+"""The rigid-body part of a system file, read and validated into plain specs (no mechanics yet).
+
+    frames:    NAME: {parent: FRAME, rotate: {axis, angle} | [{axis, angle}, ...]}
+               NAME: {parent: FRAME, sequence: ZXY, angles: [a, b, c]}     (body-fixed rotations)
+    points:    NAME: {from: POINT, position: [x, y, z], frame: FRAME}      (from the origin O by default)
+    bodies:    NAME: {frame, mass_center, mass, inertia: {principal: [..] | matrix: [[..]] | xx.., frame}}
+    particles: NAME: {point, mass}
+    gravity:   {vector: [gx, gy, gz], frame: FRAME}
+    contacts:  [{kind: rolling | knife_edge | contact, body, point | shape, surface: {plane, offset},
+                 direction (knife_edge), eliminate, name}]
+    loads:     [{force: [..], point, frame} | {torque: [..], body, frame, reaction}]
+
+``N`` (the inertial frame) and ``O`` (its origin, a fixed point) are given. Every problem is added
+to the file's :class:`~nhstudy.core.errors.Problems` with its YAML path, what was found and what was
+expected; nothing here builds sympy.physics.mechanics objects (see ``kinematics``).
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import sympy as sp
+
+from ...core.errors import did_you_mean
+
+__all__ = ["BODY_KEYS", "FrameSpec", "PointSpec", "BodySpec", "ParticleSpec", "ShapeSpec", "SurfaceSpec",
+           "ContactSpec", "LoadSpec", "BodiesSpec", "parse_bodies", "INERTIAL", "ORIGIN"]
+
+BODY_KEYS = ("frames", "points", "bodies", "particles", "gravity", "contacts", "loads")
+INERTIAL, ORIGIN = "N", "O"
+NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+AXES = {"x": (1, 0, 0), "y": (0, 1, 0), "z": (0, 0, 1)}
+CONTACT_KINDS = ("rolling", "knife_edge", "contact")
+SHAPES = {"sphere": ("radius", "center", "frame"),
+          "disc": ("radius", "axis", "center", "frame"),
+          "paraboloid": ("radii", "vertex", "frame"),
+          "ellipsoid": ("semi_axes", "center", "frame")}
+
+
+@dataclass(frozen=True)
+class FrameSpec:
+    name: str
+    parent: str
+    rotations: tuple          # ((axis as 3 expressions in the rotated-so-far frame, angle), ...)
+    where: str
+
+
+@dataclass(frozen=True)
+class PointSpec:
+    name: str
+    origin: str               # a point name (O for the origin)
+    frame: str
+    position: tuple           # 3 expressions: components in ``frame``
+    where: str
+
+
+@dataclass(frozen=True)
+class BodySpec:
+    name: str
+    frame: str
+    mass_center: str
+    mass: sp.Expr
+    inertia: tuple            # 3 x 3 nested tuples of expressions, about the mass centre
+    inertia_frame: str
+    where: str
+
+
+@dataclass(frozen=True)
+class ParticleSpec:
+    name: str
+    point: str
+    mass: sp.Expr
+    where: str
+
+
+@dataclass(frozen=True)
+class ShapeSpec:
+    kind: str                 # sphere | disc | paraboloid | ellipsoid
+    point: str                # centre (sphere, disc, ellipsoid) or vertex (paraboloid)
+    frame: str                # the frame of axis / radii / semi-axes (fixed in the body)
+    size: tuple               # (R,) | (R,) | (a, b) | (a, b, c)
+    axis: tuple | None        # disc: the axis, 3 expressions in ``frame``
+    where: str
+
+
+@dataclass(frozen=True)
+class SurfaceSpec:
+    normal: tuple             # unit normal in N, pointing to the side the bodies are on
+    offset: sp.Expr           # the plane is {r : r . normal = offset}
+    label: str                # "z", "-z", "[1, 0, 0]" for messages
+    where: str
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    name: str
+    kind: str
+    body: str
+    point: str | None
+    shape: ShapeSpec | None
+    surface: SurfaceSpec | None   # None only for a knife edge (no plane needed)
+    direction: tuple | None   # knife_edge: a body-fixed direction (3 expressions in ``direction_frame``)
+    direction_frame: str | None
+    eliminate: str | None
+    where: str
+    line: int | None
+
+
+@dataclass(frozen=True)
+class LoadSpec:
+    kind: str                 # force | torque
+    vector: tuple             # 3 expressions in ``frame``
+    frame: str
+    point: str | None         # force
+    body: str | None          # torque: the body it acts on
+    reaction: str | None      # torque: the body that takes the opposite torque
+    where: str
+
+
+@dataclass(frozen=True)
+class BodiesSpec:
+    frames: tuple
+    points: tuple
+    bodies: tuple
+    particles: tuple
+    gravity: tuple | None     # (3 expressions, frame)
+    contacts: tuple
+    loads: tuple
+
+    def body_frame(self, body: str) -> str:
+        return next(b.frame for b in self.bodies if b.name == body)
+
+
+class _Reader:
+    """Shared helpers: located messages, expression vectors, names that must exist."""
+
+    def __init__(self, P, expr, positions, parameters):
+        self.P, self.expr = P, expr
+        self.positions, self.parameters = positions, parameters
+        self.broken = set()       # names declared with an error: references to them are not reported again
+
+    def add(self, where, message, container=None, key=None):
+        self.P.add(where, message, container, key)
+
+    def mapping(self, data, key):
+        raw = data.get(key)
+        if raw is None:
+            return {}
+        if not isinstance(raw, dict):
+            self.add(key, f"found {type(raw).__name__}; expected a mapping of names", data, key)
+            return {}
+        return raw
+
+    def name_ok(self, name, where, container, taken):
+        if not isinstance(name, str) or not NAME_RE.match(name):
+            self.add(where, f"found the name {name!r}; expected letters, digits and _ (starting with a letter)",
+                     container, name)
+            return False
+        if name in taken:
+            self.add(where, f"'{name}' is {taken[name]}; choose another name", container, name)
+            return False
+        return True
+
+    def entry(self, raw, name, where, allowed, required):
+        item = raw[name]
+        if not isinstance(item, dict):
+            self.add(where, f"found {item!r}; expected a mapping with {', '.join(required)}", raw, name)
+            return None
+        self.P.check_keys(item, where, allowed, required=required)
+        if any(k not in item for k in required):
+            return None
+        return item
+
+    def ref(self, item, key, where, known, what):
+        """A name in ``known`` (a dict or set) at item[key], or None with a message."""
+        v = item.get(key)
+        if isinstance(v, str) and v in self.broken:
+            return None               # its own error is reported where it is declared
+        if not isinstance(v, str) or v not in known:
+            listed = ", ".join(sorted(known)) or "(none)"
+            found = f"'{v}'" if isinstance(v, str) else repr(v)
+            plural = "bodies" if what == "body" else f"{what}s"
+            self.add(f"{where}.{key}", f"{found} is not a {what}{did_you_mean(str(v), known)}; the {plural} are "
+                                       f"{listed}", item, key)
+            return None
+        return v
+
+    def scalar(self, container, key, where, allowed):
+        e = self.expr(container, key, where, allow_dot=False, allowed=allowed)
+        return e
+
+    def vector(self, container, key, where, allowed, length=3):
+        raw = container.get(key)
+        if not isinstance(raw, list) or len(raw) != length:
+            self.add(where, f"found {raw!r}; expected a list of {length} expressions such as [0, 0, r]",
+                     container, key)
+            return None
+        out = []
+        for i in range(length):
+            e = self.expr(raw, i, f"{where}[{i}]", allow_dot=False, allowed=allowed)
+            if e is None:
+                return None
+            out.append(e)
+        return tuple(out)
+
+    def axis(self, container, key, where, allowed, *, signed=True):
+        """x | y | z (| -x | -y | -z) or [a, b, c] (constants): a unit 3-vector of expressions."""
+        raw = container.get(key)
+        if isinstance(raw, str) and raw.strip().lstrip("+-") in AXES and (signed or not raw.startswith("-")):
+            s = -1 if raw.strip().startswith("-") else 1
+            return tuple(sp.Integer(s * c) for c in AXES[raw.strip().lstrip("+-")])
+        if isinstance(raw, list):
+            v = self.vector(container, key, where, allowed)
+            if v is None:
+                return None
+            norm2 = sp.nsimplify(sum(c ** 2 for c in v)) if all(c.is_number for c in v) else None
+            if norm2 is not None and norm2 == 0:
+                self.add(where, f"found the zero vector {raw!r}; an axis needs a direction", container, key)
+                return None
+            if norm2 is not None and norm2 != 1:
+                root = sp.sqrt(norm2)
+                v = tuple(c / root for c in v)
+            return v
+        self.add(where, f"found {raw!r}; expected x, y or z{', -x, -y or -z' if signed else ''}, or a list of 3 "
+                        f"numbers", container, key)
+        return None
+
+
+def parse_bodies(data, P, expr, coords, parameters):
+    """The bodies part of the file ``data`` as a :class:`BodiesSpec`, or None if it has none.
+
+    ``expr(container, key, where, allow_dot=..., allowed=...)`` parses one expression (model.py's
+    located parser); ``coords`` and ``parameters`` are the declared names."""
+    if not any(k in data for k in BODY_KEYS):
+        return None
+    positions = set(coords) | set(parameters) | {"t"}
+    constants = set(parameters)
+    r = _Reader(P, expr, positions, constants)
+    frames = _frames(r, data)
+    points = _points(r, data, frames)
+    bodies = _bodies(r, data, frames, points)
+    particles = _particles(r, data, points, {b.name for b in bodies})
+    if not bodies and not particles and not r.broken and ("bodies" in data or "particles" in data or "frames" in data):
+        r.add("bodies", "no rigid body or particle is declared; frames and points alone carry no kinetic energy")
+    gravity = _gravity(r, data, frames)
+    contacts = _contacts(r, data, frames, points, {b.name: b for b in bodies}, coords)
+    loads = _loads(r, data, frames, points, {b.name for b in bodies})
+    return BodiesSpec(tuple(frames.values()), tuple(points.values()), tuple(bodies), tuple(particles), gravity,
+                      tuple(contacts), tuple(loads))
+
+
+def _frames(r, data):
+    raw = r.mapping(data, "frames")
+    out = {}
+    taken = {INERTIAL: "the inertial frame, which is given"}
+    for name in raw:
+        where = f"frames.{name}"
+        if not r.name_ok(name, where, raw, taken):
+            continue
+        item = r.entry(raw, name, where, ("parent", "rotate", "sequence", "angles"), ("parent",))
+        if item is None:
+            continue
+        parent = item["parent"]
+        if not isinstance(parent, str):
+            r.add(f"{where}.parent", f"found {parent!r}; expected the name of a frame (N or a frame declared here)",
+                  item, "parent")
+            continue
+        rotations = _rotations(r, item, where)
+        if rotations is None:
+            r.broken.add(name)
+            continue
+        out[name] = FrameSpec(name, parent, rotations, where)
+    known = set(out) | {INERTIAL}
+    for f in list(out.values()):
+        if f.parent not in known:
+            r.add(f"{f.where}.parent", f"'{f.parent}' is not a frame{did_you_mean(f.parent, known)}; the frames are "
+                                       f"{', '.join(sorted(known))}", raw[f.name], "parent")
+            del out[f.name]
+            r.broken.add(f.name)
+    # every frame must reach N through its parents: a cycle never does
+    for f in list(out.values()):
+        seen, cur = [f.name], f.parent
+        while cur != INERTIAL and cur in out and cur not in seen:
+            seen.append(cur)
+            cur = out[cur].parent
+        if cur != INERTIAL:
+            if cur in seen and not (set(seen) & r.broken):
+                r.add(f"{f.where}.parent", f"the frames {' -> '.join(seen + [cur])} form a cycle; every frame must "
+                                           f"reach N through its parents", raw[f.name], "parent")
+            r.broken.update(seen)
+            out.pop(f.name, None)
+    return out
+
+
+def _rotations(r, item, where):
+    allowed = r.positions
+    if "sequence" in item or "angles" in item:
+        if "rotate" in item:
+            r.add(where, "found both rotate and sequence; give one of them", item, "rotate")
+            return None
+        seq, angles = item.get("sequence"), item.get("angles")
+        if not isinstance(seq, str) or not seq or any(c.lower() not in AXES for c in seq):
+            r.add(f"{where}.sequence", f"found {seq!r}; expected a body-fixed axis sequence such as ZXY or ZYX",
+                  item, "sequence")
+            return None
+        if not isinstance(angles, list) or len(angles) != len(seq):
+            r.add(f"{where}.angles", f"found {angles!r}; expected a list of {len(seq)} angles, one per axis of "
+                                     f"{seq}", item, "angles")
+            return None
+        out = []
+        for i, c in enumerate(seq.lower()):
+            a = r.expr(angles, i, f"{where}.angles[{i}]", allow_dot=False, allowed=allowed)
+            if a is None:
+                return None
+            out.append((tuple(sp.Integer(v) for v in AXES[c]), a))
+        return tuple(out)
+    rot = item.get("rotate")
+    if rot is None:
+        return ()                   # fixed to the parent, same orientation
+    items = rot if isinstance(rot, list) else [rot]
+    out = []
+    for i, step in enumerate(items):
+        w = f"{where}.rotate" + (f"[{i}]" if isinstance(rot, list) else "")
+        if not isinstance(step, dict):
+            r.add(w, f"found {step!r}; expected a mapping {{axis, angle}}", item, "rotate")
+            return None
+        r.P.check_keys(step, w, ("axis", "angle"), required=("axis", "angle"))
+        if "axis" not in step or "angle" not in step:
+            return None
+        axis = r.axis(step, "axis", f"{w}.axis", r.parameters)
+        angle = r.expr(step, "angle", f"{w}.angle", allow_dot=False, allowed=allowed)
+        if axis is None or angle is None:
+            return None
+        out.append((axis, angle))
+    return tuple(out)
+
+
+def _points(r, data, frames):
+    raw = r.mapping(data, "points")
+    out = {}
+    taken = {ORIGIN: "the origin of N, which is given"}
+    known_frames = set(frames) | {INERTIAL}
+    for name in raw:
+        where = f"points.{name}"
+        if not r.name_ok(name, where, raw, taken):
+            continue
+        item = r.entry(raw, name, where, ("from", "position", "frame"), ("position",))
+        if item is None:
+            continue
+        frame = r.ref(item, "frame", where, known_frames, "frame") if "frame" in item else INERTIAL
+        pos = r.vector(item, "position", f"{where}.position", r.positions)
+        origin = item.get("from", ORIGIN)
+        if not isinstance(origin, str):
+            r.add(f"{where}.from", f"found {origin!r}; expected the name of a point", item, "from")
+            r.broken.add(name)
+            continue
+        if frame is None or pos is None:
+            r.broken.add(name)
+            continue
+        out[name] = PointSpec(name, origin, frame, pos, where)
+    known = set(out) | {ORIGIN}
+    for p in list(out.values()):
+        if p.origin not in known:
+            if p.origin not in r.broken:
+                r.add(f"{p.where}.from", f"'{p.origin}' is not a point{did_you_mean(p.origin, known)}; the points "
+                                         f"are {', '.join(sorted(known))}", raw[p.name], "from")
+            del out[p.name]
+            r.broken.add(p.name)
+    for p in list(out.values()):
+        seen, cur = [p.name], p.origin
+        while cur != ORIGIN and cur in out and cur not in seen:
+            seen.append(cur)
+            cur = out[cur].origin
+        if cur != ORIGIN:
+            if cur in seen and not (set(seen) & r.broken):
+                r.add(f"{p.where}.from", f"the points {' -> '.join(seen + [cur])} form a cycle; every point must "
+                                         f"be placed from O through other points", raw[p.name], "from")
+            r.broken.update(seen)
+            out.pop(p.name, None)
+    return out
+
+
+def _inertia(r, body_item, where):
+    raw = body_item.get("inertia")
+    if not isinstance(raw, dict):
+        r.add(where, f"found {raw!r}; expected a mapping with principal: [I1, I2, I3], or matrix: [[...], [...], "
+                     f"[...]], or the components xx, yy, zz, xy, yz, zx; and optionally frame", body_item, "inertia")
+        return None
+    forms = [k for k in ("principal", "matrix", "xx") if k in raw]
+    comps = ("xx", "yy", "zz", "xy", "yz", "zx")
+    allowed = ("principal", "matrix", "frame", *comps)
+    r.P.check_keys(raw, where, allowed)
+    if len(forms) != 1:
+        r.add(where, "give exactly one of principal: [I1, I2, I3], matrix: [[...]] or the components xx, yy, zz "
+                     "(with xy, yz, zx)", body_item, "inertia")
+        return None
+    c = r.parameters
+    if forms[0] == "principal":
+        v = r.vector(raw, "principal", f"{where}.principal", c)
+        if v is None:
+            return None
+        z = sp.Integer(0)
+        return ((v[0], z, z), (z, v[1], z), (z, z, v[2]))
+    if forms[0] == "matrix":
+        m = raw.get("matrix")
+        if not isinstance(m, list) or len(m) != 3 or not all(isinstance(row, list) and len(row) == 3 for row in m):
+            r.add(f"{where}.matrix", f"found {m!r}; expected a 3 x 3 list of lists", raw, "matrix")
+            return None
+        rows = []
+        for i in range(3):
+            row = []
+            for j in range(3):
+                e = r.expr(m[i], j, f"{where}.matrix[{i}][{j}]", allow_dot=False, allowed=c)
+                if e is None:
+                    return None
+                row.append(e)
+            rows.append(tuple(row))
+        for i in range(3):
+            for j in range(i + 1, 3):
+                if sp.expand(rows[i][j] - rows[j][i]) != 0:
+                    r.add(f"{where}.matrix", f"is not symmetric: entry [{i}][{j}] is {rows[i][j]} but [{j}][{i}] is "
+                                             f"{rows[j][i]}; an inertia matrix is symmetric", raw, "matrix")
+                    return None
+        return tuple(rows)
+    vals = {}
+    for k in comps:
+        if k in raw:
+            e = r.expr(raw, k, f"{where}.{k}", allow_dot=False, allowed=c)
+            if e is None:
+                return None
+            vals[k] = e
+        else:
+            vals[k] = sp.Integer(0)
+    missing = [k for k in ("xx", "yy", "zz") if k not in raw]
+    if missing:
+        r.add(where, f"the moments {', '.join(missing)} are missing; give xx, yy and zz (products default to 0)",
+              body_item, "inertia")
+        return None
+    return ((vals["xx"], vals["xy"], vals["zx"]), (vals["xy"], vals["yy"], vals["yz"]),
+            (vals["zx"], vals["yz"], vals["zz"]))
+
+
+def _bodies(r, data, frames, points):
+    raw = r.mapping(data, "bodies")
+    out = []
+    known_frames = set(frames) | {INERTIAL}
+    known_points = set(points) | {ORIGIN}
+    taken = {}
+    for name in raw:
+        where = f"bodies.{name}"
+        if not r.name_ok(name, where, raw, taken):
+            continue
+        taken[name] = "a body already"
+        item = r.entry(raw, name, where, ("frame", "mass_center", "mass", "inertia"),
+                       ("frame", "mass_center", "mass", "inertia"))
+        if item is None:
+            continue
+        frame = r.ref(item, "frame", where, known_frames, "frame")
+        center = r.ref(item, "mass_center", where, known_points, "point")
+        mass = r.scalar(item, "mass", f"{where}.mass", r.parameters)
+        inertia = _inertia(r, item, f"{where}.inertia")
+        iframe = item["inertia"].get("frame", frame) if isinstance(item.get("inertia"), dict) else frame
+        if isinstance(item.get("inertia"), dict) and "frame" in item["inertia"]:
+            iframe = r.ref(item["inertia"], "frame", f"{where}.inertia", known_frames, "frame")
+        if None in (frame, center, mass, inertia, iframe):
+            r.broken.add(name)
+            continue
+        out.append(BodySpec(name, frame, center, mass, inertia, iframe, where))
+    return out
+
+
+def _particles(r, data, points, body_names):
+    raw = r.mapping(data, "particles")
+    out = []
+    known_points = set(points) | {ORIGIN}
+    taken = {b: "a body" for b in body_names}
+    for name in raw:
+        where = f"particles.{name}"
+        if not r.name_ok(name, where, raw, taken):
+            continue
+        taken[name] = "a particle already"
+        item = r.entry(raw, name, where, ("point", "mass"), ("point", "mass"))
+        if item is None:
+            continue
+        point = r.ref(item, "point", where, known_points, "point")
+        mass = r.scalar(item, "mass", f"{where}.mass", r.parameters)
+        if point is not None and mass is not None:
+            out.append(ParticleSpec(name, point, mass, where))
+    return out
+
+
+def _gravity(r, data, frames):
+    raw = data.get("gravity")
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        r.add("gravity", f"found {raw!r}; expected a mapping {{vector: [0, 0, -g], frame: N}}", data, "gravity")
+        return None
+    r.P.check_keys(raw, "gravity", ("vector", "frame"), required=("vector",))
+    frame = r.ref(raw, "frame", "gravity", set(frames) | {INERTIAL}, "frame") if "frame" in raw else INERTIAL
+    vec = r.vector(raw, "vector", "gravity.vector", r.positions) if "vector" in raw else None
+    if frame is None or vec is None:
+        return None
+    return (vec, frame)
+
+
+def _surface(r, item, where):
+    raw = item.get("surface")
+    if not isinstance(raw, dict):
+        r.add(f"{where}.surface", f"found {raw!r}; expected {{plane: z}} (a plane through O with its normal, which "
+                                  f"points to the side the body is on), with an optional offset", item, "surface")
+        return None
+    r.P.check_keys(raw, f"{where}.surface", ("plane", "offset"), required=("plane",))
+    if "plane" not in raw:
+        return None
+    normal = r.axis(raw, "plane", f"{where}.surface.plane", r.parameters)
+    offset = r.scalar(raw, "offset", f"{where}.surface.offset", r.positions) if "offset" in raw else sp.Integer(0)
+    if normal is None or offset is None:
+        return None
+    label = raw["plane"] if isinstance(raw["plane"], str) else str(raw["plane"])
+    return SurfaceSpec(normal, offset, label, f"{where}.surface")
+
+
+def _shape(r, item, where, body, points, frames):
+    raw = item.get("shape")
+    if not isinstance(raw, dict) or len(raw) != 1 or next(iter(raw)) not in SHAPES:
+        r.add(f"{where}.shape", f"found {raw!r}; expected one of " + "; ".join(
+            f"{{{k}: {{{', '.join(v)}}}}}" for k, v in SHAPES.items()), item, "shape")
+        return None
+    kind = next(iter(raw))
+    spec = raw[kind]
+    w = f"{where}.shape.{kind}"
+    if not isinstance(spec, dict):
+        r.add(w, f"found {spec!r}; expected a mapping with {', '.join(SHAPES[kind])}", raw, kind)
+        return None
+    size_key = SHAPES[kind][0]
+    point_key = "vertex" if kind == "paraboloid" else "center"
+    r.P.check_keys(spec, w, SHAPES[kind], required=(size_key,) + ((point_key,) if kind == "paraboloid" else ()))
+    known_points = set(points) | {ORIGIN}
+    point = r.ref(spec, point_key, w, known_points, "point") if point_key in spec else body.mass_center
+    frame = r.ref(spec, "frame", w, set(frames) | {INERTIAL}, "frame") if "frame" in spec else body.frame
+    if size_key not in spec:
+        return None
+    length = {"radius": 1, "radii": 2, "semi_axes": 3}[size_key]
+    if length == 1:
+        s = r.scalar(spec, size_key, f"{w}.{size_key}", r.parameters)
+        size = None if s is None else (s,)
+    else:
+        size = r.vector(spec, size_key, f"{w}.{size_key}", r.parameters, length)
+    axis = None
+    if kind == "disc":
+        if "axis" not in spec:
+            r.add(w, "required key 'axis' is missing (the disc's axis in the body frame: x, y, z or [a, b, c])",
+                  raw, kind)
+            return None
+        axis = r.axis(spec, "axis", f"{w}.axis", r.parameters)
+        if axis is None:
+            return None
+    if None in (point, frame, size):
+        return None
+    return ShapeSpec(kind, point, frame, size, axis, w)
+
+
+def _contacts(r, data, frames, points, bodies, coords):
+    raw = data.get("contacts")
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        r.add("contacts", f"found {type(raw).__name__}; expected a list of contacts such as "
+                          f"{{kind: rolling, body: coin, point: P, surface: {{plane: z}}}}", data, "contacts")
+        return []
+    out, names = [], set()
+    for i, item in enumerate(raw):
+        where = f"contacts[{i}]"
+        if not isinstance(item, dict):
+            r.add(where, f"found {item!r}; expected a mapping with kind, body and surface", raw, i)
+            continue
+        allowed = ("name", "kind", "body", "point", "shape", "surface", "direction", "eliminate")
+        r.P.check_keys(item, where, allowed, required=("kind", "body"))
+        kind = item.get("kind")
+        if not isinstance(kind, str) or kind not in CONTACT_KINDS:
+            r.add(f"{where}.kind", f"found {kind!r}; expected one of {', '.join(CONTACT_KINDS)}"
+                  + did_you_mean(str(kind), CONTACT_KINDS), item, "kind")
+            continue
+        body_name = r.ref(item, "body", where, bodies, "body")
+        if body_name is None:
+            continue
+        body = bodies[body_name]
+        name = item.get("name", f"{body_name}_{kind}")
+        if not isinstance(name, str) or not NAME_RE.match(name) or name in names:
+            r.add(f"{where}.name", f"found {name!r}; expected a new name of letters, digits and _ for the contact"
+                  + (" (this one is used twice: name the contacts)" if isinstance(name, str) and name in names
+                     else ""), item, "name")
+            continue
+        names.add(name)
+        surface = None
+        if kind != "knife_edge" or "surface" in item:
+            surface = _surface(r, item, where)
+            if surface is None:
+                continue
+        point = shape = None
+        has = [k for k in ("point", "shape") if k in item]
+        if kind == "knife_edge" and has != ["point"]:
+            r.add(where, "a knife_edge contact names the point of the edge (point: P) and no shape", item)
+            continue
+        if kind != "knife_edge" and len(has) != 1:
+            r.add(where, f"give exactly one of point (a point that is the contact by construction of the "
+                         f"coordinates) or shape (sphere, disc, paraboloid or ellipsoid, whose contact point is "
+                         f"computed); found {', '.join(has) or 'neither'}", item)
+            continue
+        if "point" in item:
+            point = r.ref(item, "point", where, set(points) | {ORIGIN}, "point")
+            if point is None:
+                continue
+        else:
+            shape = _shape(r, item, where, body, points, frames)
+            if shape is None:
+                continue
+        direction = dframe = None
+        if kind == "knife_edge":
+            if "direction" not in item:
+                r.add(where, "required key 'direction' is missing (the body-fixed direction with no velocity, in "
+                             "the body's frame: x, y, z or [a, b, c])", item)
+                continue
+            direction = r.axis(item, "direction", f"{where}.direction", r.parameters)
+            dframe = body.frame
+            if direction is None:
+                continue
+        elif "direction" in item:
+            r.add(f"{where}.direction", "only a knife_edge contact has a direction", item, "direction")
+        elim = item.get("eliminate")
+        if elim is not None:
+            if kind == "knife_edge" or shape is None:
+                r.add(f"{where}.eliminate", "only a contact with a shape generates a holonomic constraint that can "
+                                            "be eliminated", item, "eliminate")
+                continue
+            if elim not in coords:
+                r.add(f"{where}.eliminate", f"'{elim}' is not a coordinate{did_you_mean(str(elim), coords)}",
+                      item, "eliminate")
+                continue
+        line = r.P.doc.line(raw, i)
+        out.append(ContactSpec(name, kind, body_name, point, shape, surface, direction, dframe, elim, where, line))
+    return out
+
+
+def _loads(r, data, frames, points, body_names):
+    raw = data.get("loads")
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        r.add("loads", f"found {type(raw).__name__}; expected a list of {{force, point, frame}} or "
+                       f"{{torque, body, frame}}", data, "loads")
+        return []
+    out = []
+    for i, item in enumerate(raw):
+        where = f"loads[{i}]"
+        if not isinstance(item, dict):
+            r.add(where, f"found {item!r}; expected {{force: [..], point: P, frame: N}} or {{torque: [..], body: B, "
+                         f"frame: N}}", raw, i)
+            continue
+        kinds = [k for k in ("force", "torque") if k in item]
+        if len(kinds) != 1:
+            r.add(where, "give exactly one of force (at a point) or torque (on a body)", raw, i)
+            continue
+        kind = kinds[0]
+        allowed = ("force", "point", "frame") if kind == "force" else ("torque", "body", "frame", "reaction")
+        r.P.check_keys(item, where, allowed, required=allowed[:2])
+        frame = r.ref(item, "frame", where, set(frames) | {INERTIAL}, "frame") if "frame" in item else INERTIAL
+        vec = _load_vector(r, item, kind, f"{where}.{kind}")
+        point = body = reaction = None
+        if kind == "force":
+            point = r.ref(item, "point", where, set(points) | {ORIGIN}, "point") if "point" in item else None
+            if point is None:
+                continue
+        else:
+            body = r.ref(item, "body", where, body_names, "body") if "body" in item else None
+            if body is None:
+                continue
+            if "reaction" in item:
+                reaction = r.ref(item, "reaction", where, body_names, "body")
+                if reaction is None:
+                    continue
+        if frame is None or vec is None:
+            continue
+        out.append(LoadSpec(kind, vec, frame, point, body, reaction, where))
+    return out
+
+
+def _load_vector(r, item, key, where):
+    raw = item.get(key)
+    if not isinstance(raw, list) or len(raw) != 3:
+        r.add(where, f"found {raw!r}; expected a list of 3 expressions (components in the load's frame)", item, key)
+        return None
+    out = []
+    for i in range(3):
+        e = r.expr(raw, i, f"{where}[{i}]", allow_dot=True)
+        if e is None:
+            return None
+        out.append(e)
+    return tuple(out)
