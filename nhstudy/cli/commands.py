@@ -64,10 +64,23 @@ class _Guarded(click.Group):
             click.echo("\nnhstudy: interrupted", err=True)
             sys.exit(interrupted_status(exc))
         except BaseException as exc:  # noqa: BLE001 - the last boundary: a bug, reported in one line
+            if _no_real_closed_form(exc):
+                click.echo(f"error: {exc}: a derived expression has no real closed form (an elimination whose "
+                           f"roots are complex, the square root of a quantity that is negative); check the "
+                           f"system file's eliminations and square roots\n1 problem found; nothing was written.",
+                           err=True)
+                sys.exit(EXIT_INPUT)
             sys.exit(report_internal(exc, debug))
         finally:
             set_stage_seconds(limit)
             restore_sigterm(previous)
+
+
+def _no_real_closed_form(exc) -> bool:
+    """An expression the input made complex, found only when a derived result is written out in the
+    real expression language (nhstudy.input.expr, if loaded: the check must not import sympy)."""
+    expr = sys.modules.get("nhstudy.input.expr")
+    return expr is not None and isinstance(exc, expr.ExprError) and "became complex" in str(exc)
 
 
 def _exit_if_signalled():

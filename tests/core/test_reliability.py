@@ -337,3 +337,20 @@ def test_sigterm_is_handled_like_sigint(tmp_path, sig, status):
     assert "interrupted; nothing was written" in rest and "Traceback" not in rest
     assert (out / "results.json").read_bytes() == before                 # the earlier report, whole
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_an_expression_made_complex_is_an_input_error_not_a_bug(monkeypatch):
+    """A derived result that became complex (found only when it is written out in the real expression
+    language) is exit 2 naming what to check, never exit 3 'internal error'."""
+    import importlib
+    record = importlib.import_module("nhstudy.derive.record")
+    from nhstudy.input.expr import ExprError
+
+    def complex_record(der):
+        raise ExprError("the expression became complex; it cannot be written in the real expression language")
+
+    monkeypatch.setattr(record, "derivation_record", complex_record)
+    result = CliRunner().invoke(main, ["derive", "knife_edge"])
+    assert result.exit_code == 2, result.output
+    assert "no real closed form" in result.output and "eliminations and square roots" in result.output
+    assert "internal error" not in result.output and "Traceback" not in result.output
