@@ -63,7 +63,7 @@ def grade(assignment, submissions, out_dir, fmt, workers, quiet):
 
 
 def summary(outcome, assignment, out) -> list:
-    from ..grading.text import points_text
+    from ..grading.outputs import points_text
     recs = outcome.records
     n = len(recs)
     lines = ["", "summary"]

@@ -133,10 +133,22 @@ def interrupted_status(exc) -> int:
     return 130
 
 
+_PACKAGE = Path(__file__).resolve().parent.parent       # nhstudy/, wherever it is installed or checked out
+
+
+def _is_ours(filename) -> bool:
+    """A frame of the package itself: by its real location, not by a folder name in the path (a
+    checkout named nhstudy holds tests and callers that are not the package)."""
+    try:
+        return Path(filename).resolve().is_relative_to(_PACKAGE)
+    except (OSError, ValueError):
+        return False
+
+
 def describe(exc) -> str:
     """An exception as one line, with the innermost nhstudy frame it came from."""
     frames = traceback.extract_tb(exc.__traceback__)
-    own = [f for f in frames if f"{os.sep}nhstudy{os.sep}" in f.filename]
+    own = [f for f in frames if _is_ours(f.filename)]
     where = (own or frames)[-1] if frames else None
     at = f" (in {Path(where.filename).name}:{where.lineno})" if where else ""
     text = str(exc)

@@ -5,12 +5,12 @@ assignment says ``reveal: true``.
 
     load_assignment(ref) -> Assignment          assignment.py (validation, located problems)
     load_submission(path, question_ids) -> Submission    submission.py (untrusted: never raises)
-    grade_submission(assignment, path) -> record          grade.py (one student)
+    grade_submission(assignment, path) -> record          question.py (one student)
 
 Questions are graded by the claims engine (nhstudy.claims): a question's ``check`` is a claim
-whose answer slot the student's answer fills (claim.py); judge.py adds the equivalences
-(equivalence.py), per-entry credit, the named slips (diagnose.py) and what may be shown
-(disclosure.py). The derived side is prepared once per variant (reference.py) and cached.
+whose answer slot the student's answer fills; judging.py adds the equivalences, per-entry credit
+and the named slips (diagnose.py, which also decides what may be shown). The derived side is
+prepared once per variant (reference.py) and cached.
 """
 from importlib import import_module
 
@@ -19,7 +19,7 @@ __all__ = ["Assignment", "Question", "load_assignment", "resolve_assignment", "S
 
 # imported on first use (PEP 562), so that `import nhstudy` and the command line stay quick
 _WHERE = {"Assignment": "assignment", "Question": "assignment", "resolve_assignment": "assignment", "Submission": "submission", "load_submission": "submission",
-          "grade_submission": "grade"}
+          "grade_submission": "question"}
 
 
 def __getattr__(name):
@@ -36,8 +36,8 @@ def load_assignment(ref):
 
 def grade(assignment, submission) -> dict:
     """Grade one submission (a path) against an assignment (an Assignment, a path or a bundled name);
-    the student's record (see nhstudy.grading.grade)."""
+    the student's record (see nhstudy.grading.question)."""
     from .assignment import Assignment
-    from .grade import grade_submission
+    from .question import grade_submission
     a = assignment if isinstance(assignment, Assignment) else load_assignment(assignment)
     return grade_submission(a, submission)

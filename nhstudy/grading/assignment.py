@@ -4,7 +4,11 @@
     system: knife_edge                  # a bundled system's name, or a path relative to this file
     parameters: {alpha: 0.3}            # overrides of the system's defaults
     description: ...                    # optional: the problem in words, $...$ for mathematics
-    variants: {parameters: {m: [1, 2, 3]}}      # optional: each student's own numbers
+    variants:                           # optional: each student's own numbers
+      seed: mech2-2026                  # optional; default: the assignment file's name
+      parameters:
+        m: [1, 2, 3]                    # a list of values
+        alpha: {from: 0.1, to: 0.5, step: 0.1}   # or a grid, both ends included
     definitions: {v: dot(x)*cos(phi) + dot(y)*sin(phi)}   # optional: names for checks and answers
     equilibria: [...]                   # as in a study: for value and stability questions
     reveal: false                       # show the derived answer in the feedback (default false)
@@ -29,27 +33,163 @@ closed form must take at t = 0).
 
 Validation collects every problem (file, line, YAML path, found, expected), then raises once. Each
 check is validated by the claims engine with a placeholder answer of the right shape.
+
+Each student's own numbers are drawn reproducibly from the student id, every parameter on its own:
+value index = sha256(seed, parameter, student id) mod the number of values. The same id always gets
+the same numbers (on every machine, in every Python), and adding a parameter to the list does not
+change the others. Text with mathematics (``description``, ``prompt``, ``hint``): ``$...$`` inline,
+``$$...$$`` displayed, ``\\$`` a dollar sign; blank lines separate paragraphs. The pieces are handed
+to the report's typesetter (MathML in the HTML, SVG in the PDF); everything else is text, escaped by
+the templates.
 """
+
 from __future__ import annotations
 
 import hashlib
 import math
 import re
 from dataclasses import dataclass, field
+from decimal import Decimal
 from pathlib import Path
 
 from ..claims import KINDS, parse_claims
 from ..claims.spec import COMMON_KEYS, parse_definitions
-from ..equilibria.spec import validate_equilibria
 from ..core.errors import InputError, Problems, did_you_mean, load_yaml
+from ..equilibria.spec import validate_equilibria
 from ..input.expr import ExprError, parse
 from ..input.model import load_system, resolve_file, resolve_system
-from .relocate import CLAIM_KEY, Relocated
+from .judging import CLAIM_KEY, Relocated
 from .shapes import Shape, answer_slot, shape_of
-from .variants import Variants, parse_variants
 
-__all__ = ["Assignment", "Question", "load_assignment", "resolve_assignment", "TOP_KEYS", "QUESTION_KEYS",
-           "SHOW", "DEFAULT_TIME_LIMIT"]
+__all__ = ["paragraphs", "segments", "plain", "Variants", "parse_variants", "MAX_VALUES", "Assignment",
+           "Question", "load_assignment", "resolve_assignment", "TOP_KEYS", "QUESTION_KEYS", "SHOW",
+           "DEFAULT_TIME_LIMIT"]
+
+
+_MATH = re.compile(r"(?<!\\)\$\$(.+?)(?<!\\)\$\$|(?<!\\)\$(.+?)(?<!\\)\$", re.S)
+
+
+def segments(text: str) -> list[dict]:
+    """[{"text": ...} | {"latex": ..., "display": bool}] in order."""
+    out, pos = [], 0
+    for m in _MATH.finditer(text or ""):
+        if m.start() > pos:
+            out.append({"text": _unescape(text[pos:m.start()])})
+        latex = m.group(1) if m.group(1) is not None else m.group(2)
+        out.append({"latex": latex.strip(), "display": m.group(1) is not None})
+        pos = m.end()
+    if pos < len(text or ""):
+        out.append({"text": _unescape(text[pos:])})
+    return out
+
+
+def paragraphs(text: str) -> list[list[dict]]:
+    return [segments(p.strip()) for p in re.split(r"\n\s*\n", text or "") if p.strip()]
+
+
+def plain(text: str) -> str:
+    """The text for plain-text outputs: dollar signs dropped, \\phi as phi."""
+    return "".join(s.get("text") or _words(s["latex"]) for s in segments(text))
+
+
+def _words(latex: str) -> str:
+    return re.sub(r" {2,}", " ", re.sub(r"\\([A-Za-z]+)\s*", r"\1 ", latex)).strip()
+
+
+def _unescape(s: str) -> str:
+    return s.replace(r"\$", "$")
+
+
+MAX_VALUES = 1000
+
+
+@dataclass(frozen=True)
+class Variants:
+    seed: str
+    choices: dict = field(default_factory=dict)    # parameter -> tuple of values, in file order
+
+    def for_student(self, student: str) -> dict:
+        out = {}
+        for name, values in self.choices.items():
+            digest = hashlib.sha256(f"{self.seed}\0{name}\0{student}".encode("utf-8")).digest()
+            out[name] = values[int.from_bytes(digest[:8], "big") % len(values)]
+        return out
+
+    @property
+    def count(self) -> int:
+        return math.prod(len(v) for v in self.choices.values()) if self.choices else 1
+
+
+def _variant_number(v) -> bool:
+    return not isinstance(v, bool) and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def _grid(P, spec, where, container, key):
+    P.check_keys(spec, where, ("from", "to", "step"), required=("from", "to", "step"))
+    a, b, h = spec.get("from"), spec.get("to"), spec.get("step")
+    if not all(_variant_number(v) for v in (a, b, h)):
+        P.add(where, f"found {spec!r}; expected numbers {{from: 0.1, to: 0.5, step: 0.1}}", container, key)
+        return None
+    if h <= 0 or b < a:
+        P.add(where, f"found from {a}, to {b}, step {h}; expected from <= to and a positive step", container, key)
+        return None
+    span = (b - a) / h               # inf when the grid has more values than a float can count
+    if not span < MAX_VALUES:
+        many = f"{span + 1:.3g}" if math.isfinite(span) else "more than 1.0e+308"
+        P.add(where, f"from {a}, to {b}, step {h} gives {many} values; expected at most {MAX_VALUES} (a larger "
+                     f"step or a shorter range)", container, key)
+        return None
+    count = int(math.floor(span + 1e-9)) + 1
+    # decimal arithmetic: 0.1 + 2*0.1 is 0.3, not 0.30000000000000004
+    da, dh = Decimal(repr(float(a))), Decimal(repr(float(h)))
+    return tuple(float(da + i * dh) for i in range(count))
+
+
+def parse_variants(raw, P, data, model, default_seed: str) -> Variants:
+    """The ``variants`` section; every problem goes to P."""
+    if raw is None:
+        return Variants(seed=default_seed)
+    if not isinstance(raw, dict):
+        P.add("variants", f"found {type(raw).__name__}; expected a mapping with parameters: and optionally seed:",
+              data, "variants")
+        return Variants(seed=default_seed)
+    P.check_keys(raw, "variants", ("parameters", "seed"), required=("parameters",))
+    seed = raw.get("seed", default_seed)
+    if not isinstance(seed, (str, int)) or isinstance(seed, bool):
+        P.add("variants.seed", f"found {seed!r}; expected a string", raw, "seed")
+        seed = default_seed
+    params = raw.get("parameters") or {}
+    if not isinstance(params, dict):
+        P.add("variants.parameters", f"found {type(params).__name__}; expected a mapping parameter: values",
+              raw, "parameters")
+        return Variants(seed=str(seed))
+    known = [p.name for p in model.parameters] if model is not None else None
+    choices = {}
+    for name, spec in params.items():
+        where = f"variants.parameters.{name}"
+        if known is not None and name not in known:
+            P.add(where, f"unknown parameter '{name}'{did_you_mean(str(name), known)}; the system declares "
+                         f"{', '.join(known)}", params, name)
+            continue
+        if isinstance(spec, list):
+            if not spec or len(spec) > MAX_VALUES or not all(_variant_number(v) for v in spec):
+                P.add(where, f"found {spec!r}; expected a list of 1 to {MAX_VALUES} numbers", params, name)
+                continue
+            values = tuple(float(v) for v in spec)
+        elif isinstance(spec, dict):
+            values = _grid(P, spec, where, params, name)
+            if values is None:
+                continue
+        else:
+            P.add(where, f"found {spec!r}; expected a list of values [1, 2, 3] or a grid "
+                         f"{{from: 0.1, to: 0.5, step: 0.1}}", params, name)
+            continue
+        if len(set(values)) != len(values):
+            P.add(where, f"values {list(values)} repeat; each value once", params, name)
+            continue
+        choices[str(name)] = values
+    return Variants(seed=str(seed), choices=choices)
+
 
 TOP_KEYS = ("title", "system", "parameters", "description", "variants", "definitions", "equilibria", "reveal",
             "time_limit", "handout", "questions")

@@ -23,8 +23,8 @@ from pathlib import Path
 
 from .. import __version__
 from ..core.errors import InputError, Problem
-from .grade import SCHEMA, grade_submission
 from .outputs import write_outputs
+from .question import SCHEMA, grade_submission
 from .reference import prepare
 from .submission import load_submission
 
@@ -167,7 +167,7 @@ def _pool(assignment, files, workers, records, progress, bar, n):
 def _tick(progress, bar, record, done, n):
     if progress is None:
         return
-    from .text import points_text
+    from .outputs import points_text
     flag = " (flagged for review)" if record.get("review") else ""
     progress.transient(f"{record['student']}: {points_text(record['score'])}/{points_text(record['max_score'])}"
                        f"{flag}")

@@ -1,12 +1,20 @@
 """Name the mistake, not just "wrong": the common slips, found by comparing an answer with the
-derived expression term by term.
+derived expression term by term; and what feedback may show without ``reveal: true``.
 
 Each diagnosis is ``{"slip": kind, "parts": [text | {"expr": text}], "plain": text}``: ``parts``
 mixes words and formulas (typeset in the HTML feedback), ``plain`` says the same without any
-formula (what is shown instead if a formula would give the answer away, see
-:mod:`nhstudy.grading.disclosure`). Formulas in ``parts`` are only ever the student's own terms
-(or a factor between their answer and the right one), never a term of the derived answer that
-the student did not write.
+formula (what is shown instead if a formula would give the answer away). Formulas in ``parts`` are
+only ever the student's own terms (or a factor between their answer and the right one), never a
+term of the derived answer that the student did not write. The rule, which :class:`Disclosure`
+applies as a last step to every formula in a question's feedback, whatever produced it (a diagnosis
+that fails it is replaced by its words-only form): a formula shown is the student's own answer, one
+of their own terms, a factor between their answer and the right one, or their answer minus the
+right one when that difference is made of their own terms only (a sign flipped, a term too many,
+doubled or halved). The derived answer is never shown, nor anything that is a constant multiple of
+it or contains it: "the difference" of an answer 0, or of an answer twice the right one, would be
+the answer itself, so such a difference is not shown; the slip is named in words instead. Numbers
+derived by the tool (a value, a threshold) are never shown either; the feedback says "too high" or
+"too low".
 
 Slips recognised:
     zero            the answer is 0
@@ -21,14 +29,16 @@ Slips recognised:
     transposed      a matrix that is the transpose of the right one
     too_high, too_low, square, square_root   for numbers
 """
+
 from __future__ import annotations
 
 import sympy as sp
 
 from ..claims.compare import simplify_difference
-from ..input.expr import is_velocity, to_text
+from ..input.expr import ExprError, is_velocity, parse, to_text
 
-__all__ = ["diagnose_expr", "diagnose_matrix", "diagnose_number", "state_free", "ratio", "slip"]
+__all__ = ["diagnose_expr", "diagnose_matrix", "diagnose_number", "state_free", "ratio", "slip", "Disclosure"]
+
 
 MAX_TERMS = 40
 NAMED = (2, 1, sp.Rational(1, 2), -1)     # d-term / own term: wrong sign, extra, doubled, halved
@@ -215,3 +225,42 @@ def diagnose_number(a: float, r: float, tol: float) -> list:
     word = "too_high" if a > r else "too_low"
     text = f"Your value is too {'high' if a > r else 'low'}."
     return [slip(word, [text], text)]
+
+
+class Disclosure:
+    def __init__(self, secrets, coordinates, reveal: bool = False):
+        """``secrets``: the derived expressions the student did not get right (sympy)."""
+        self.reveal = reveal
+        self.coordinates = tuple(coordinates)
+        self.secrets = [sp.sympify(s) for s in secrets if s is not None and sp.sympify(s) != 0]
+        self.texts = {to_text(s) for s in self.secrets if len(to_text(s)) > 2}
+
+    def allows(self, text: str) -> bool:
+        if self.reveal or not self.secrets:
+            return True
+        if any(t in text for t in self.texts):
+            return False
+        try:
+            e = parse(text)
+        except ExprError:
+            return False
+        for s in self.secrets:
+            if not s.is_Atom and e.has(s):
+                return False
+            if e == 0:
+                continue
+            k = sp.cancel(sp.together(e / s))
+            # a multiple of a function of the state gives it away; of a constant, only a number times it
+            if k.is_number if state_free(s, self.coordinates) else state_free(k, self.coordinates):
+                return False
+        return True
+
+    def filter(self, diagnoses: list) -> list:
+        out = []
+        for d in diagnoses:
+            formulas = [f for p in d["parts"] if isinstance(p, dict) for f in ([p["expr"]] if "expr" in p else p["eq"])]
+            if all(self.allows(f) for f in formulas):
+                out.append(d)
+            else:
+                out.append({"slip": d["slip"], "parts": [d["plain"]], "plain": d["plain"], "withheld": True})
+        return out

@@ -14,10 +14,8 @@ from pathlib import Path
 from ..input.expr import to_text
 from ..core.resources import find_bundled
 from .answer import Names
-from .prompt import paragraphs
-from .render import render_page, write_pdf, write_text
-from .text import points_text
-from .views import math_of, parameter_rows, reference_view
+from .assignment import paragraphs
+from .outputs import math_of, parameter_rows, points_text, reference_view, render_page, write_pdf, write_text
 
 __all__ = ["handout_view", "starter_file", "write_handout", "key_view"]
 
@@ -92,7 +90,7 @@ def starter_file(a, student=None) -> str:
 def key_view(a, student=None) -> dict:
     """The derived answer of every question: expressions with the parameters by name, numbers (values at
     equilibria, thresholds) at the student's (or the assignment's) values."""
-    from .judge_exprs import reference_text
+    from .judging import reference_text
     from .reference import prepare
     values = a.parameters_for(student) if student else dict(a.model.parameter_values)
     ref = prepare(a, values)

@@ -1,4 +1,10 @@
-"""What `nhstudy grade` writes, from the students' records:
+"""What `nhstudy grade` writes, from the students' records, and the pages of the grading stage (the
+feedback page, the handout) through the report's templates, stylesheets and typesetters: MathML in
+the HTML (renders offline), SVG formulas in the PDF. Records go in and view models come out:
+mathematics as LaTeX (the renderer typesets it), everything else as plain strings (the templates
+escape them). A graded question is also written as plain text, for Gradescope's ``output``, JUnit
+failure messages and the terminal: the same words as the HTML feedback, with formulas in the input
+language.
 
     DIR/<student>/feedback.html    the feedback page (html)
     DIR/<student>/grade.json       nhstudy's own record of the grading (json)
@@ -9,6 +15,7 @@
 
 Every file is written atomically and deterministically: no dates, no times, keys in a fixed order.
 """
+
 from __future__ import annotations
 
 import csv
@@ -17,12 +24,226 @@ import json
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
-from .render import render_page, write_text
-from .text import VERDICT_WORDS, points_text, question_text
-from .views import feedback_view
+from markupsafe import Markup
 
-__all__ = ["FORMATS", "DEFAULT_FORMATS", "write_outputs", "gradebook_csv", "gradescope_json", "junit_xml",
-           "feedback_html"]
+from ..core.resources import resource_dir
+from ..report.html import environment
+from ..report.mathml import latex_to_mathml
+from ..report.texexpr import TexError, expr_to_latex, name_to_latex
+from .assignment import paragraphs, plain, segments
+
+__all__ = ["parts_text", "question_text", "VERDICT_WORDS", "points_text", "render_page", "write_pdf",
+           "write_text", "feedback_view", "math_of", "parts_view", "answer_view", "VERDICT_CLASS",
+           "parameter_rows", "FORMATS", "DEFAULT_FORMATS", "write_outputs", "gradebook_csv",
+           "gradescope_json", "junit_xml", "feedback_html"]
+
+
+VERDICT_WORDS = {"correct": "Correct", "partially_correct": "Partially correct", "incorrect": "Incorrect",
+                 "invalid": "Not graded: the answer could not be read", "missing": "No answer",
+                 "undetermined": "Not decided: flagged for a person to check"}
+
+
+def points_text(v) -> str:
+    f = float(v)
+    return str(int(f)) if f == int(f) else f"{f:.2f}".rstrip("0")
+
+
+def parts_text(parts) -> str:
+    out = []
+    for p in parts or []:
+        if isinstance(p, str):
+            out.append(p)
+        elif "expr" in p:
+            out.append(p["expr"])
+        elif "eq" in p:
+            out.append(f"{p['eq'][0]} = {p['eq'][1]}")
+    return "".join(out)
+
+
+def question_text(q: dict) -> str:
+    lines = [f"{VERDICT_WORDS.get(q['verdict'], q['verdict'])} ({points_text(q['points'])}/"
+             f"{points_text(q['max_points'])} points)."]
+    if q.get("equivalence"):
+        lines.append(parts_text(q["equivalence"]))
+    for n in q.get("notes") or []:
+        lines.append(parts_text(n))
+    for d in q.get("diagnoses") or []:
+        lines.append("- " + parts_text(d["parts"]))
+    for m in q.get("messages") or []:
+        lines.append(m)
+    if q.get("review"):
+        lines.append(f"Flagged for a person: {q['review']}.")
+    if q.get("hint"):
+        lines.append("Hint: " + plain(q["hint"]))
+    if q.get("reference") is not None:
+        ref = q["reference"]
+        lines.append("Derived answer: " + (", ".join(f"{k}: {v}" for k, v in ref.items()) if isinstance(ref, dict)
+                                           else str(ref)))
+    return "\n".join(lines)
+
+
+def _css(pdf: bool) -> Markup:
+    folder = resource_dir("templates")
+    names = ["report.css", "grading.css"] + (["pdf.css", "grading-pdf.css"] if pdf else [])
+    return Markup("\n".join((folder / n).read_text(encoding="utf-8") for n in names))
+
+
+def render_page(template: str, view: dict, *, pdf: bool = False) -> str:
+    if pdf:
+        from ..report.pdf import latex_to_svg_img as math
+    else:
+        math = latex_to_mathml
+    env = environment()
+    return env.get_template(template).render(math=lambda latex, display=False: math(latex, bool(display)),
+                                             css=_css(pdf), pdf=pdf, **view)
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Write atomically: a reader never sees half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+    return path
+
+
+def write_pdf(template: str, view: dict, path: Path) -> Path:
+    """The page as a PDF (WeasyPrint; raises report.pdf.PDFUnavailable when it is not installed)."""
+    from ..report.pdf import html_to_pdf
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    return html_to_pdf(render_page(template, view, pdf=True), path.parent, path)
+
+
+VERDICT_CLASS = {"correct": "good", "partially_correct": "info", "incorrect": "bad", "invalid": "bad",
+                 "missing": "neutral", "undetermined": "neutral"}
+
+
+def math_of(text) -> dict:
+    """{"latex", "text"}: an input-language expression, typeset when possible."""
+    try:
+        return {"latex": expr_to_latex(text), "text": str(text)}
+    except TexError:
+        return {"latex": None, "text": str(text)}
+
+
+def _name(n: str) -> str | None:
+    try:
+        return name_to_latex(n)
+    except TexError:
+        return None
+
+
+def parts_view(parts) -> list:
+    out = []
+    for p in parts or []:
+        if isinstance(p, str):
+            out.append({"kind": "text", "text": p, "latex": None})
+        elif "expr" in p:
+            out.append({"kind": "math", **math_of(p["expr"])})
+        elif "eq" in p:
+            lhs, rhs = math_of(p["eq"][0]), math_of(p["eq"][1])
+            both = lhs["latex"] and rhs["latex"]
+            out.append({"kind": "math", "latex": f"{lhs['latex']} = {rhs['latex']}" if both else None,
+                        "text": f"{p['eq'][0]} = {p['eq'][1]}"})
+    return out
+
+
+def _label(key: str, kind: str) -> dict:
+    if kind == "constraint":
+        return {"latex": r"\lambda_{\mathrm{" + key.replace("_", r"\_") + "}}", "text": f"lambda ({key})"}
+    if kind == "trajectory":
+        lat = _name(key)
+        return {"latex": f"{lat}(t)" if lat else None, "text": f"{key}(t)"}
+    lat = _name(key)
+    return {"latex": lat, "text": key}
+
+
+def answer_view(ans) -> dict | None:
+    if ans is None:
+        return None
+    k = ans["kind"]
+    if k == "matrix":
+        text = "[" + ", ".join("[" + ", ".join(r) + "]" for r in ans["rows"]) + "]"
+        return {"kind": "math", **math_of(text)}
+    if k == "vector" and ans.get("label") == "coordinate":     # a vector in coordinate order: a column
+        return {"kind": "math", **math_of("[" + ", ".join(t for _, t in ans["items"]) + "]")}
+    if k == "vector":
+        return {"kind": "items", "items": [{"label": _label(key, ans.get("label", "")), **math_of(t)}
+                                           for key, t in ans["items"]]}
+    if k == "expr":
+        return {"kind": "math", **math_of(ans["text"])}
+    return {"kind": "text", "latex": None, "text": ans["text"]}
+
+
+def reference_view(ref, q) -> dict | None:
+    if ref is None:
+        return None
+    if isinstance(ref, dict):
+        if q.shape.keyword == "coordinate" and q.shape.kind == "vector":
+            return {"kind": "math", **math_of("[" + ", ".join(ref[k] for k in q.shape.keys) + "]")}
+        kind = q.shape.keyword if q.shape.kind == "vector" else "trajectory"
+        return {"kind": "items", "items": [{"label": _label(k, kind), **math_of(v)} for k, v in ref.items()]}
+    if q.kind in ("value", "stability"):
+        return {"kind": "text", "latex": None, "text": str(ref)}
+    return {"kind": "math", **math_of(ref)}
+
+
+def _grid(q, entries):
+    if not entries or all(e["right"] for e in entries):
+        return None
+    if q.shape.kind == "matrix":
+        cols = q.shape.cols
+        return {"kind": "matrix", "rows": [[e["right"] for e in entries[i:i + cols]]
+                                           for i in range(0, len(entries), cols)]}
+    return {"kind": "list", "items": [{"label": _label(e["key"], q.shape.keyword), "right": e["right"]}
+                                      for e in entries]}
+
+
+def parameter_rows(model, values: dict, varied=()) -> list:
+    rows = []
+    for p in model.parameters:
+        v = values.get(p.name, p.value)
+        rows.append({"name": {"latex": _name(p.name), "text": p.name}, "value": f"{float(v):g}",
+                     "description": p.description or "", "unit": p.unit or "",
+                     "varied": p.name in varied})
+    return rows
+
+
+def feedback_view(record: dict, assignment) -> dict:
+    by_id = {q.id: q for q in assignment.questions}
+    questions = []
+    for i, rq in enumerate(record["questions"]):
+        q = by_id[rq["id"]]
+        questions.append({
+            "number": i + 1, "id": rq["id"], "prompt": paragraphs(rq["prompt"]),
+            "points": points_text(rq["points"]), "max_points": points_text(rq["max_points"]),
+            "verdict": rq["verdict"], "verdict_text": VERDICT_WORDS.get(rq["verdict"], rq["verdict"]),
+            "verdict_class": VERDICT_CLASS.get(rq["verdict"], "neutral"),
+            "answer": answer_view(rq["answer"]), "equivalence": parts_view(rq["equivalence"]),
+            "notes": [parts_view(n) for n in rq["notes"]],
+            "diagnoses": [{"slip": d["slip"], "parts": parts_view(d["parts"])} for d in rq["diagnoses"]],
+            "messages": list(rq["messages"]), "grid": _grid(q, rq.get("entries")), "review": rq.get("review"),
+            "hint": segments(rq["hint"]) if rq.get("hint") else None,
+            "reference": reference_view(rq.get("reference"), q)})
+    counts = {}
+    for rq in record["questions"]:
+        counts[rq["verdict"]] = counts.get(rq["verdict"], 0) + 1
+    model = assignment.model
+    return {
+        "title": assignment.title, "student": record["student"], "name": record.get("name") or "",
+        "system_title": model.title, "score": points_text(record["score"]),
+        "max_score": points_text(record["max_score"]),
+        "fraction": record["score"] / record["max_score"] if record["max_score"] else 0.0,
+        "counts": [{"verdict": v, "text": VERDICT_WORDS[v], "n": counts[v], "class": VERDICT_CLASS[v]}
+                   for v in VERDICT_CLASS if v in counts],
+        "parameters": parameter_rows(model, record["parameters"], record.get("variant") or {}),
+        "problems": list(record.get("problems") or []), "review": list(record.get("review") or []),
+        "questions": questions, "version": record["nhstudy_version"],
+        "submission": record["submission"]["file"],
+    }
+
 
 FORMATS = ("html", "json", "csv", "gradescope", "junit")
 DEFAULT_FORMATS = ("html", "json", "csv", "gradescope")

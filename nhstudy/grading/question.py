@@ -1,22 +1,33 @@
-"""Grade one question of one submission: a plain record, whatever the answer is.
+"""Grade one submission against the assignment, question by question: plain records (JSON-able),
+whatever the answers are; nothing here raises on a student's input. Deterministic: the same files
+give the same record (no times, no random state that is not seeded).
 
-    {"id", "prompt", "points", "max_points", "verdict", "answer", "equivalence", "notes",
+    student: {"schema", "nhstudy_version", "assignment": {title, name, file, sha256}, "student", "name",
+     "submission": {file, sha256}, "parameters": {every parameter: value}, "variant": {varied: value},
+     "score", "max_score", "problems": [located text], "review": [why a person should look],
+     "questions": [question records]}
+    question: {"id", "prompt", "points", "max_points", "verdict", "answer", "equivalence", "notes",
      "diagnoses", "entries", "messages", "review", "hint", "reference"}
 
 verdict: correct | partially_correct | incorrect | invalid (the answer does not parse, names an
 unknown symbol, has the wrong shape or is too large: zero, with located messages) | missing |
 undetermined (the comparison did not finish within the time limit, or could not be decided: zero,
-and ``review`` says why a person should look). Nothing here raises on a student's input.
+and ``review`` says why a person should look).
 """
+
 from __future__ import annotations
 
+from .. import __version__
 from ..core.errors import InputError, Problem
-from .answer import parse_answer
-from .disclosure import Disclosure
-from .judge import judge
 from ..input.budget import StageTimeout, time_limit
+from .answer import parse_answer
+from .diagnose import Disclosure
+from .judging import judge
+from .reference import prepare
+from .submission import Submission, load_submission
 
-__all__ = ["grade_question", "answer_display", "VERDICTS"]
+__all__ = ["grade_question", "answer_display", "VERDICTS", "grade_submission", "SCHEMA"]
+
 
 VERDICTS = ("correct", "partially_correct", "incorrect", "invalid", "missing", "undetermined")
 MAX_SHOWN = 300
@@ -98,3 +109,27 @@ def _finish(q, out):
     if out["verdict"] == "undetermined" and not out["review"]:
         out["review"] = "the comparison could not be decided"
     return out
+
+
+SCHEMA = 1
+
+
+def grade_submission(assignment, submission) -> dict:
+    """``submission``: a path or a loaded :class:`Submission`."""
+    sub = submission if isinstance(submission, Submission) else \
+        load_submission(submission, [q.id for q in assignment.questions])
+    values = assignment.parameters_for(sub.student)
+    ref = prepare(assignment, values)
+    questions = [grade_question(q, sub.answers.get(q.id), ref, sub, assignment) for q in assignment.questions]
+    review = list(sub.review) + [f"{r['id']}: {r['review']}" for r in questions if r.get("review")]
+    score = round(sum(r["points"] for r in questions), 4)
+    return {
+        "schema": SCHEMA, "nhstudy_version": __version__,
+        "assignment": {"title": assignment.title, "name": assignment.name, "file": assignment.path,
+                       "sha256": assignment.sha256},
+        "student": sub.student, "name": sub.name,
+        "submission": {"file": sub.path, "sha256": sub.sha256},
+        "parameters": dict(values), "variant": assignment.variants.for_student(sub.student),
+        "score": score, "max_score": assignment.max_points,
+        "problems": [str(p) for p in sub.problems], "review": review, "questions": questions,
+    }

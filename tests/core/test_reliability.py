@@ -354,3 +354,23 @@ def test_an_expression_made_complex_is_an_input_error_not_a_bug(monkeypatch):
     assert result.exit_code == 2, result.output
     assert "no real closed form" in result.output and "eliminations and square roots" in result.output
     assert "internal error" not in result.output and "Traceback" not in result.output
+
+
+def test_the_innermost_frame_is_the_packages_own_by_location_not_by_folder_name(tmp_path):
+    """A caller in a folder named nhstudy (a clone of this repository) is not the package's own frame."""
+    from nhstudy.core.boundary import describe
+
+    outside = tmp_path / "nhstudy" / "tests" / "caller.py"
+    outside.parent.mkdir(parents=True)
+    outside.write_text("def call(f):\n    f()\n")
+    namespace = {}
+    exec(compile(outside.read_text(), str(outside), "exec"), namespace)
+
+    def inner():
+        raise ZeroDivisionError("x")
+
+    try:
+        namespace["call"](inner)
+    except ZeroDivisionError as exc:
+        line = describe(exc)
+    assert line.endswith(f"(in {Path(__file__).name}:{inner.__code__.co_firstlineno + 1})"), line

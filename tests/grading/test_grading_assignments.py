@@ -90,7 +90,7 @@ def test_correct_submission_gets_full_marks(graded, assignments, name):
 
 
 def _equivalence(q):
-    from nhstudy.grading.text import parts_text
+    from nhstudy.grading.outputs import parts_text
     return parts_text(q["equivalence"])
 
 

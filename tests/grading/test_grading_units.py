@@ -12,9 +12,8 @@ from nhstudy.core.errors import InputError
 from nhstudy.input.expr import parse
 from nhstudy.grading import grade_submission, load_assignment, load_submission
 from nhstudy.grading.answer import MAX_EXPANDED, expanded_terms
-from nhstudy.grading.diagnose import diagnose_expr, diagnose_matrix, diagnose_number
-from nhstudy.grading.disclosure import Disclosure
-from nhstudy.grading.independence import energy_dependence
+from nhstudy.grading.diagnose import Disclosure, diagnose_expr, diagnose_matrix, diagnose_number
+from nhstudy.grading.judging import energy_dependence
 from nhstudy.grading.reference import change_point, prepare
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
