@@ -61,7 +61,8 @@ class Either:
         self.specs = specs
 
 
-_POINT = {"state": Map(Opt(NUM)), "omega": Map(Opt(NUM)), "eigenvalues": [[Opt(NUM)]], "max_real": Opt(NUM),
+_POINT = {"state": Opt(Map(Opt(NUM))), "omega": Opt(Map(Opt(NUM))), "eigenvalues": Opt([[Opt(NUM)]]),  # None: a point the continuation could not solve
+          "max_real": Opt(NUM),
           "stability": Opt(STR), "stability_reason": Opt(STR), "branch": Opt(INT), "status": Opt(STR),
           "message": Opt(STR), "reason": Opt(STR), "residual": Opt(NUM), "family": Opt(NUM)}
 _ENSEMBLE = {"members": Opt(INT), "kind": Opt(STR), "axes": Map([Opt(NUM)]), "integration": Opt(STR),

@@ -309,3 +309,23 @@ def test_the_cache_limit_holds_after_validate_derive_and_grade(cache, monkeypatc
         result = _invoke(*args)
         assert result.exit_code in (0, 1), (args, result.output)
         assert sum(e[2] for e in entries(cache)) <= 1000, args
+
+
+def test_a_continuation_point_left_unsolved_passes_the_schema_and_renders(tmp_path):
+    """The disc's conveyor-belt family leaves points the continuation could not solve with state,
+    omega and eigenvalues null: a genuine results.json, which `nhstudy report` (and so the replay)
+    must accept, while a number where the state belongs is still refused."""
+    from nhstudy.report.example import sleigh_records
+    from nhstudy.report.schema import results_problems
+
+    records = sleigh_records()
+    family = next(v for v in records["equilibria"].values() if len(v["points"]) > 1)
+    family["points"][-1].update(state=None, omega=None, eigenvalues=None, max_real=None, stability=None)
+    assert results_problems(records) == []
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "results.json").write_text(json.dumps(records))
+    done = CliRunner().invoke(main, ["report", str(out), "--format", "html"])
+    assert done.exit_code == 0, done.output
+    family["points"][-1]["state"] = 5
+    assert [p.path for p in results_problems(records)][0].endswith(".state")

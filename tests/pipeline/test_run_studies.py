@@ -26,6 +26,8 @@ def test_bundled_study_passes_with_drift_figures(study, tmp_path):
     for name, sim in r["simulations"].items():
         assert sim["status"] == "ok", name
         assert sim["energy_drift"] is not None and sim["constraint_drift"] is not None
+    from nhstudy.report.schema import results_problems
+    assert results_problems(r) == []          # what the run writes, `nhstudy report` and the replay accept
 
 
 @pytest.mark.slow
