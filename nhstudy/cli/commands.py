@@ -63,6 +63,9 @@ class _Guarded(click.Group):
         except KeyboardInterrupt as exc:
             click.echo("\nnhstudy: interrupted", err=True)
             sys.exit(interrupted_status(exc))
+        except BrokenPipeError:
+            _quiet_closed_pipe()
+            sys.exit(EXIT_CLOSED_PIPE)
         except BaseException as exc:  # noqa: BLE001 - the last boundary: a bug, reported in one line
             if _no_real_closed_form(exc):
                 click.echo(f"error: {exc}: a derived expression has no real closed form (an elimination whose "
@@ -81,6 +84,19 @@ def _no_real_closed_form(exc) -> bool:
     real expression language (nhstudy.input.expr, if loaded: the check must not import sympy)."""
     expr = sys.modules.get("nhstudy.input.expr")
     return expr is not None and isinstance(exc, expr.ExprError) and "became complex" in str(exc)
+
+
+EXIT_CLOSED_PIPE = 141      # 128 + SIGPIPE: what a shell shows for a program whose reader went away
+
+
+def _quiet_closed_pipe():
+    """The reader of standard output went away (``nhstudy list | head -1``): what is still buffered
+    goes nowhere, and nothing is said (the reader is gone; a message would only clutter stderr)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):       # no real file behind stdout (a test runner's buffer)
+        pass
 
 
 def _exit_if_signalled():

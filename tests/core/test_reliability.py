@@ -374,3 +374,18 @@ def test_the_innermost_frame_is_the_packages_own_by_location_not_by_folder_name(
     except ZeroDivisionError as exc:
         line = describe(exc)
     assert line.endswith(f"(in {Path(__file__).name}:{inner.__code__.co_firstlineno + 1})"), line
+
+
+@pytest.mark.parametrize("args", [["list"], ["derive", "knife_edge"]])
+def test_a_closed_pipe_ends_quietly(args):
+    """`nhstudy list | head -1`: the reader went away. 141 (128 + SIGPIPE, as a shell shows it) and
+    nothing on stderr, never 'internal error: BrokenPipeError' with exit 3."""
+    read_end, write_end = os.pipe()
+    os.close(read_end)                       # the reader is gone before the first line is written
+    try:
+        done = subprocess.run([sys.executable, "-c", "from nhstudy.cli import main; main()", *args],
+                              stdout=write_end, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write_end)
+    assert done.returncode == 141, done.stderr
+    assert done.stderr == ""
