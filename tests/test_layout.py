@@ -15,14 +15,6 @@ RANK = {"core": 0, "input": 1, "derive": 2, "numeric": 3, "cache": 3,
         "simulate": 4, "equilibria": 4, "sweeps": 4, "claims": 4, "checks": 4,
         "study": 5, "report": 6, "pipeline": 7, "grading": 8, "cli": 9}
 MAX_FUNCTION_LINES = 80
-# Imports against the pipeline that are known and not yet removed, each with its reason; a new one fails.
-KNOWN_UPWARD = {
-    ("nhstudy.derive.frobenius", "nhstudy.numeric.backend"):
-        "the Frobenius test evaluates its matrix at sampled states through the compiled-vector backend "
-        "(imported inside the function; it runs numeric's __init__, which imports derive)",
-    ("nhstudy.derive.frobenius", "nhstudy.numeric"):
-        "the same import: the package nhstudy.numeric runs first",
-}
 
 
 def _modules():
@@ -111,7 +103,7 @@ def test_every_import_points_down_the_pipeline():
             b = _stage(dst)
             if a is None or b is None:
                 continue
-            if RANK[b] > RANK[a] and (src, dst) not in KNOWN_UPWARD:
+            if RANK[b] > RANK[a]:
                 up.append(f"{src}:{line} imports {dst} ({a} -> {b})")
     assert up == []
 
@@ -124,8 +116,6 @@ def test_no_import_cycle():
         stack.append(v)
         on.add(v)
         for w, _ in EDGES.get(v, ()):
-            if (v, w) in KNOWN_UPWARD:
-                continue
             if w not in index:
                 strong(w)
                 low[v] = min(low[v], low[w])

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 import sympy as sp
 
+from ..input.calculus import numeric_vector
 from ..input.zero import random_point
 
 __all__ = ["FrobeniusResult", "frobenius"]
@@ -36,14 +37,13 @@ class FrobeniusResult:
 
 
 def _compiled(A, q, values):
-    from ..numeric.backend import compile_vector
     m, n = A.shape
     subs = {k: sp.Float(v) for k, v in (values or {}).items()}
     An = A.xreplace(subs)
     rest = sorted(An.free_symbols - set(q), key=lambda s: s.name)
     args = tuple(q) + tuple(rest)
     dA = [sp.diff(An[k, i], q[j]) for k in range(m) for i in range(n) for j in range(n)]
-    return compile_vector(args, list(An) + dA), rest
+    return numeric_vector(args, list(An) + dA), rest
 
 
 def frobenius(A: sp.Matrix, q, values: dict | None = None, seed: int = 0) -> FrobeniusResult:

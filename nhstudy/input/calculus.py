@@ -4,11 +4,12 @@ in symengine for large expressions (``Calculus``). Shared by the input stage's c
 formulation of nhstudy.derive."""
 from __future__ import annotations
 
+import numpy as np
 import sympy as sp
 
 from .expr import TIME, sym, vel
 
-__all__ = ["time_derivative", "elimination_subs", "parameter_subs", "Calculus"]
+__all__ = ["time_derivative", "elimination_subs", "parameter_subs", "Calculus", "numeric_vector"]
 
 
 def _nodes_exceed(expr, limit) -> bool:
@@ -95,3 +96,18 @@ class Calculus:
 
     def expand(self, expr):
         return self.se.expand(expr) if self.se is not None else sp.expand(expr)
+
+
+def numeric_vector(args, exprs):
+    """f(values) -> 1-D float array of the expressions at one point: symengine's Lambdify (its
+    interpreter, built in milliseconds: a bicycle's kinetic energy, where sympy's lambdify took a
+    second), or sympy's lambdify without it. For checks at a few sampled states before anything is
+    compiled (nhstudy.numeric compiles what is evaluated often)."""
+    try:
+        import symengine as se
+        f = se.Lambdify([se.sympify(a) for a in args], [se.sympify(e) for e in exprs], backend="lambda",
+                        real=True)
+        return lambda values: np.asarray(f(np.array(values, dtype=float)), dtype=float).ravel()
+    except Exception:  # noqa: BLE001 - without symengine, or an expression it cannot take
+        g = sp.lambdify(args, list(exprs), "numpy")
+        return lambda values: np.array(g(*values), dtype=float).ravel()

@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from .expr import TIME, sym, vel
-from .calculus import elimination_subs, parameter_subs, time_derivative
+from .calculus import elimination_subs, numeric_vector, parameter_subs, time_derivative
 
 __all__ = ["SaddleVerdict", "saddle_verdict", "onto_holonomic", "SAMPLES", "MASS_RTOL"]
 
@@ -147,17 +147,10 @@ def _key(v):
     return (v.kind, v.rows, v.direction) if v is not None else None
 
 
-def _numeric(args, exprs):
-    """f(*values) -> array of the expressions' values: symengine's Lambdify (it builds a bicycle's
-    kinetic energy in milliseconds, sympy's lambdify took a second), or sympy's without it."""
-    try:
-        import symengine as se
-        f = se.Lambdify([se.sympify(a) for a in args], [se.sympify(e) for e in exprs], backend="lambda",
-                        real=True)
-        return lambda *values: np.asarray(f(np.array(values, dtype=float)), dtype=float).ravel()
-    except Exception:  # noqa: BLE001 - without symengine, or an expression it cannot take
-        g = sp.lambdify(args, list(exprs), "numpy")
-        return lambda *values: np.array(g(*values), dtype=float).ravel()
+def _at(args, exprs):
+    """f(*values): the expressions' values (nhstudy.input.calculus.numeric_vector, called by argument)."""
+    f = numeric_vector(args, exprs)
+    return lambda *values: f(values)
 
 
 def _system_functions(model):
@@ -182,12 +175,12 @@ def _system_functions(model):
     moving = set(q) | {TIME}
     constant = not ((T.free_symbols | set().union(*(r.free_symbols for r in rows))) & moving)
     args = (TIME,) + q
-    T_f = _numeric(args + u, [T])
-    C_f = _numeric(args + u, rows) if rows else None
+    T_f = _at(args + u, [T])
+    C_f = _at(args + u, rows) if rows else None
     hol = None
     if phis:
         Phi = sp.Matrix(phis)
-        hol = (_numeric(args, list(Phi)), _numeric(args, list(Phi.jacobian(sp.Matrix(q)))))
+        hol = (_at(args, list(Phi)), _at(args, list(Phi.jacobian(sp.Matrix(q)))))
     return q, T_f, C_f, hol, constant, names
 
 
