@@ -162,11 +162,8 @@ def _is_mount(out: Path) -> bool:
 
 def _holds_input(out: Path, inputs) -> str | None:
     """The first of the files ``inputs`` that lies inside ``out`` (resolved), or None."""
-    top = Path(os.path.realpath(out))
-    for f in inputs:
-        if f is not None and top in Path(os.path.realpath(f)).parents:
-            return str(f)
-    return None
+    top = os.path.realpath(out)
+    return next((str(f) for f in inputs if f is not None and _inside(os.path.realpath(f), top)), None)
 
 
 def check_out_dir(out_dir, inputs=()) -> Path:
