@@ -4,7 +4,12 @@ The public names are imported on first use, so that the command line starts with
 and numeric libraries (an unchanged study replayed from the cache never loads them)."""
 import importlib as _importlib
 import sys as _sys
+import time as _time
 import types as _types
+
+# when nhstudy began to load: a run from the command line counts what came before its first stage
+# (the imports, the replay check) as its "startup" timing
+LOADED_AT = _time.perf_counter()
 
 __version__ = "0.1.0"
 

@@ -80,6 +80,12 @@ class _Guarded(click.Group):
             restore_sigterm(previous)
 
 
+def _loaded_at() -> float:
+    """When nhstudy began to load (its ``startup`` timing counts from there)."""
+    from .. import LOADED_AT
+    return LOADED_AT
+
+
 def _no_real_closed_form(exc) -> bool:
     """An expression the input made complex, found only when a derived result is written out in the
     real expression language (nhstudy.input.expr, if loaded: the check must not import sympy)."""
@@ -306,7 +312,8 @@ def run(study, out_dir, fmt, baseline, summary, quiet, workers, scheduler, total
         if outcome is None:
             from ..pipeline.run import run_study
             outcome = run_study(study, out_dir=out_dir, formats=formats, baseline=baseline, quiet=quiet,
-                                command=command, workers=workers, scheduler=scheduler, replay=False)
+                                command=command, workers=workers, scheduler=scheduler, replay=False,
+                                loaded_at=_loaded_at())
     except InputError as exc:
         from .ci import annotate_problems
         annotate_problems(exc.problems, err=summary == "json")

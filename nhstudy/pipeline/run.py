@@ -378,8 +378,11 @@ def _prepare(study, progress):
 
 
 def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False, stream=None,
-              command=None, workers=None, scheduler=None, replay=True) -> RunOutcome:
+              command=None, workers=None, scheduler=None, replay=True, loaded_at=None) -> RunOutcome:
     """Run a study (a path or a bundled study's name). Raises InputError for invalid input.
+
+    ``loaded_at`` (a ``time.perf_counter()`` reading: the command line passes when nhstudy began to
+    load) makes the time from then to the first stage the run's ``startup`` timing.
 
     An unchanged run (the same files, formats and nhstudy) is replayed from the cache
     (nhstudy.pipeline.replay) unless ``replay`` is false; a run whose every stage was stored is
@@ -405,7 +408,8 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
             raise InputError([Problem(str(baseline), "", "baseline results.json not found")]) from None
         except (OSError, ValueError) as exc:
             raise InputError([Problem(str(baseline), "", f"cannot be read as JSON: {exc}")]) from None
-    timings = {"load": time.perf_counter() - t0}
+    timings = {} if loaded_at is None else {"startup": t0 - loaded_at}
+    timings["load"] = time.perf_counter() - t0
     formats = tuple(formats) if formats else study.formats
     out_dir = check_out_dir(out_dir if out_dir is not None else default_out_dir(study),
                             inputs=(study.path, study.system_path))
@@ -617,9 +621,12 @@ def _results_record(ctx, study, staging, timings, started, command, passed, chec
     from ..derive.record import derivation_record, latex_blocks, write_equation_files
     from ..report.sections import MAX_LATEX, MAX_OPS, MAX_TEXT
     der = ctx.derivation
+    t0 = time.perf_counter()
     (derivation, blocks), _ = ctx.stages.get(
         "equations", "all", lambda: (derivation_record(der), latex_blocks(der, max_ops=MAX_OPS)),
         formulations=study.formulations, status=der.status, max_ops=MAX_OPS)
+    equations = write_equation_files(blocks, staging, MAX_OPS, MAX_LATEX, MAX_TEXT)
+    timings["equations"] = time.perf_counter() - t0
     files = [{"role": "study", "path": study.path, "sha256": study.sha256},
              {"role": "system", "path": os.path.normpath(study.model.path), "sha256": study.model.sha256}]
     results = {
@@ -635,7 +642,7 @@ def _results_record(ctx, study, staging, timings, started, command, passed, chec
         "checks": checks,
         "constraints": {k: v for k, v in der.constraints.items() if not k.startswith("__")},
         "formulations": forms,
-        "equations": write_equation_files(blocks, staging, MAX_OPS, MAX_LATEX, MAX_TEXT),
+        "equations": equations,
         "derivation": derivation,
         "simulations": sims,
         "solutions": sols,

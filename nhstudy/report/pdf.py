@@ -217,30 +217,54 @@ def unstretch(latex: str) -> str:
 TERM_GAP_PX = 2.0
 
 
+# a line is grouped from its terms' widths estimated from their MathML (no drawing) times this: on the
+# terms of the bundled reports the drawn width is 0.82-1.20 of the estimate (median 1.05); a line that
+# still comes out too wide is grouped again from its terms drawn one by one
+ESTIMATE_MARGIN = 1.15
+
+
 def _lines(latex: str, display: bool = True, limit: float = LINE_WIDTH_PX) -> list[tuple[str, tuple]] | None:
-    """Break a formula wider than ``limit`` px into lines at top-level + and −. The width of a
-    candidate line is the sum of its terms' widths, each term drawn once (drawing every longer prefix,
-    as a line breaker naively would, cost minutes on the disc's report)."""
-    terms = {}
+    """Break a formula wider than ``limit`` px into lines at top-level + and −, each line drawn once.
+    The lines are grouped from the terms' estimated widths; only a line whose drawing is still wider
+    than ``limit`` is grouped again from its terms' drawn widths (drawing every term of a long formula
+    and then every line cost 16 of the 20 s of the disc's formulas; every longer prefix, minutes)."""
+    def estimated(src):
+        px = [_estimated_px(p, display) for p in split_top_level(src)]
+        return float("inf") if not all(px) else ESTIMATE_MARGIN * sum(px) + TERM_GAP_PX * src.count(" + ")
 
-    def term_width(piece):
-        if piece not in terms:
-            d = _svg(piece, display)
-            terms[piece] = d[1] if d is not None else float("inf")
-        return terms[piece]
+    drawn = []
+    for src in break_lines(latex, estimated, limit):
+        d = _svg(src, display)
+        if d is None:
+            return None
+        if d[1] > limit and len(split_top_level(src)) > 1:
+            again = _measured_lines(src, display, limit)
+            if again is None:
+                return None
+            drawn.extend(again)
+        else:
+            drawn.append((src, d))
+    return drawn
 
+
+def _measured_lines(latex: str, display: bool, limit: float) -> list[tuple[str, tuple]] | None:
+    """The lines of ``latex`` grouped by the sum of its terms' drawn widths (each term drawn once)."""
     def width(src):
-        return sum(term_width(p) for p in split_top_level(src)) + TERM_GAP_PX * src.count(" + ")
-
-    lines = break_lines(latex, width, limit)
-    drawn = [(src, _svg(src, display)) for src in lines]
+        return sum(_term_width(p, display) for p in split_top_level(src)) + TERM_GAP_PX * src.count(" + ")
+    drawn = [(src, _svg(src, display)) for src in break_lines(latex, width, limit)]
     return None if any(d is None for _, d in drawn) else drawn
 
 
-def _estimated_px(latex: str) -> float:
-    """The width of a display formula from its MathML (no drawing), in px; 0 if it cannot be read."""
+def _term_width(piece: str, display: bool) -> float:
+    d = _svg(piece, display)
+    return d[1] if d is not None else float("inf")
+
+
+@lru_cache(maxsize=8192)
+def _estimated_px(latex: str, display: bool = True) -> float:
+    """The width of a formula from its MathML (no drawing), in px; 0 if it cannot be read."""
     try:
-        return estimate_width(convert_mathml(latex, True)) * DISPLAY_SIZE
+        return estimate_width(convert_mathml(latex, display)) * (DISPLAY_SIZE if display else INLINE_SIZE)
     except Exception:  # latex2mathml raises many kinds of errors on bad input
         return 0.0
 

@@ -422,3 +422,23 @@ def test_a_fraction_longer_than_a_line_is_written_term_by_term_with_the_same_val
     assert {p.lstrip("+ ").strip() for p in pieces} == written
     short = (x + y) / den
     assert _latex(short) == sp.latex(short)            # a fraction that fits stays as sympy writes it
+
+
+def test_a_run_counts_its_start_and_its_equations_record_in_its_timings(tmp_path):
+    # the time before the first stage (imports, the replay check; from when nhstudy began to load,
+    # as the command line passes it) and the equations record are stage timings of their own, so the
+    # timings add up to the run; a run called without a start (the Python API) has no "startup"
+    import time
+    (tmp_path / "sys.yaml").write_text(SLIDER.replace("{k}", "0").replace("{{", "{").replace("}}", "}"))
+    p = tmp_path / "s.yaml"
+    p.write_text(SLIDER_STUDY.format(params="").replace("cart.yaml", "sys.yaml"))
+    began = time.perf_counter() - 1.5             # as if loading nhstudy had taken 1.5 s
+    t0 = time.perf_counter()
+    run_study(str(p), out_dir=tmp_path / "a", formats=["json"], stream=io.StringIO(), loaded_at=began)
+    wall = time.perf_counter() - t0
+    timings = json.loads((tmp_path / "a" / "results.json").read_text())["provenance"]["timings"]
+    assert list(timings)[:2] == ["startup", "load"] and timings["startup"] >= 1.5
+    assert timings["equations"] >= 0 and sum(timings.values()) <= wall + 1.5 + 0.01
+    run_study(str(p), out_dir=tmp_path / "b", formats=["json"], stream=io.StringIO(), replay=False)
+    timings = json.loads((tmp_path / "b" / "results.json").read_text())["provenance"]["timings"]
+    assert "startup" not in timings and "equations" in timings
