@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
@@ -244,7 +245,8 @@ def feedback_view(record: dict, assignment) -> dict:
         "parameters": parameter_rows(model, record["parameters"], record.get("variant") or {}),
         "problems": list(record.get("problems") or []), "review": list(record.get("review") or []),
         "questions": questions, "version": record["nhstudy_version"],
-        "submission": record["submission"]["file"],
+        # the file's name only: where the grader keeps the class's files is not the student's business
+        "submission": Path(record["submission"]["file"]).name,
     }
 
 
@@ -252,11 +254,31 @@ FORMATS = ("html", "json", "csv", "gradescope", "junit", "class", "canvas")
 DEFAULT_FORMATS = ("html", "json", "csv", "gradescope", "class")
 
 
+def student_facing(record: dict) -> dict:
+    """The record as a student may read it (the feedback page, Gradescope's results.json): every
+    message names the submission by its file name, not by where the grader keeps the class's files."""
+    folder = os.path.dirname(str(record["submission"]["file"]))
+    if not folder:
+        return record
+    prefix = folder.rstrip(os.sep) + os.sep
+
+    def strip(v):
+        if isinstance(v, str):
+            return v.replace(prefix, "")
+        if isinstance(v, dict):
+            return {k: strip(x) for k, x in v.items()}
+        if isinstance(v, list):
+            return [strip(x) for x in v]
+        return v
+    return strip(record)
+
+
 def feedback_html(record, assignment) -> str:
-    return render_page("grade_feedback.html.j2", feedback_view(record, assignment))
+    return render_page("grade_feedback.html.j2", feedback_view(student_facing(record), assignment))
 
 
 def gradescope_json(record) -> str:
+    record = student_facing(record)
     tests = []
     for i, q in enumerate(record["questions"]):
         tests.append({"name": q["id"], "number": str(i + 1), "score": q["points"], "max_score": q["max_points"],

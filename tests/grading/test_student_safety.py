@@ -94,6 +94,12 @@ def test_a_class_folder_with_links_grades_the_real_files_and_refuses_the_links(t
     for n in ("copy.yaml", "dir.yaml", "evil.yaml"):
         assert names[n]["score"] == 0.0 and names[n]["review"] == ["the file is a symbolic link (not followed)"]
     assert names["pipe.yaml"]["review"] == ["the file is not a regular file"]
+    # the feedback names the student's file, never the grader's folders it was read from
+    pages = [p.read_text() for p in out.glob("*/feedback.html")]
+    gradescope = [p.read_text() for p in out.glob("*/results.json")]
+    assert len(pages) == len(gradescope) == 5 and not any(str(tmp_path) in page for page in pages + gradescope)
+    assert sum("copy.yaml: is a symbolic link" in page for page in gradescope) == 1
+    assert sum("from <code>s1001.yaml</code>" in page for page in pages) == 1
 
 
 def test_the_gradescope_recipe_refuses_a_linked_submission(tmp_path):
