@@ -51,6 +51,7 @@ def _ziamath():
     except Exception:
         return None
     _measure_rows_once(ziamath)
+    _shallow_parent_styles(ziamath)
     return ziamath
 
 
@@ -83,6 +84,29 @@ def _measure_rows_once(zm) -> None:
         return original(self, line, **kwargs)
     measure.nhstudy_measured = True
     Mrow._get_height_nostretch = measure
+
+
+def _shallow_parent_styles(zm) -> None:
+    """ziamath builds each node's style from its parent's through ``dataclasses.asdict``, a deep copy
+    of the parent's style (its font variant converted to a dict too) for every node: 5 of the 15 s of
+    CPU of the disc's formulas under the profiler. The copy is only read for the parent's plain
+    fields (colour, background, size, script level, display style; the variant is taken from the
+    parent's style object itself), so the parent's fields as they are give the same styles: the
+    disc's 127 formulas drawn to the same bytes, 11.0-11.6 s -> 9.7 s. Applied to the releases in
+    ``_MEASURED_ZIAMATH`` only."""
+    if str(getattr(zm, "__version__", "")) not in _MEASURED_ZIAMATH:
+        return
+    try:
+        from ziamath import styles
+    except ImportError:
+        return
+    if getattr(styles.asdict, "nhstudy_shallow", False):
+        return
+
+    def fields(style):
+        return dict(vars(style))
+    fields.nhstudy_shallow = True
+    styles.asdict = fields
 
 
 # the width a display formula may take: A4 text width (172 mm ≈ 650 px) less the equation number

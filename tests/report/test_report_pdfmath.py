@@ -236,3 +236,19 @@ def test_rows_measured_once_draw_the_same_formula(latex, display, monkeypatch):
     assert P._draw_svg(latex, display) == fast and fast.startswith("<svg")
     if latex == NESTED:
         assert fast_rows < len(built) / 2, (fast_rows, len(built))
+
+
+@needs_ziamath
+@pytest.mark.parametrize("latex, display", FORMULAS + [(NESTED, True), (NESTED, False), (TALL_MATRIX, True),
+                                                       (r"\mathbf{x} + \mathrm{d} y + \mathit{2} z^{\mathbf{3}}", True)])
+def test_parent_styles_read_as_they_are_draw_the_same_formula(latex, display, monkeypatch):
+    # ziamath deep-copies each parent's style (dataclasses.asdict) for every node it builds; nhstudy
+    # hands it the parent's fields as they are: the same SVG as with the deep copy
+    import dataclasses
+
+    from ziamath import styles
+    P._ziamath()
+    assert getattr(styles.asdict, "nhstudy_shallow", False)
+    fast = P._draw_svg(latex, display)
+    monkeypatch.setattr(styles, "asdict", dataclasses.asdict)
+    assert P._draw_svg(latex, display) == fast and fast.startswith("<svg")
