@@ -260,10 +260,10 @@ def _per_branch(kind, spec, env, assume, rec):
     return rec
 
 
-def check_claims(parsed, env, log=lambda m: None, stage=None) -> list:
+def check_claims(parsed, env, log=lambda m: None, stage=None, on_record=None) -> list:
     """The records of the claims ``parsed`` in ``env``. ``stage(item, compute)`` -> (result, reused)
     may supply a claim's result from the stage cache (nhstudy.cache.stages); ``compute()`` returns
-    {"record", "timed_out"}."""
+    {"record", "timed_out"}. ``on_record(record)`` is called with each record once it is made."""
     records = []
     for entry in parsed:
         def compute(entry=entry):
@@ -272,6 +272,8 @@ def check_claims(parsed, env, log=lambda m: None, stage=None) -> list:
         out = dict(got["record"])
         log(f"claim {out['name']}: {out.get('verdict_text') or out['verdict']}" + (" (reused)" if hit else ""))
         records.append(out)
+        if on_record is not None:
+            on_record(out)
     _traces(parsed, records)
     return records
 
@@ -378,7 +380,9 @@ def run(ctx) -> list:
     env = Env(ctx.model, ctx.derivation, Names(ctx.model, defs, _equilibrium_names(container), _sweep_names(container)),
               problem=ctx.problem, equilibria=ctx.equilibria, seed=ctx.seed, simulations=ctx.simulations)
     env.sweeps = getattr(ctx, "sweeps", {}) or {}
-    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None), _stage(ctx, container, parsed))
+    hook = getattr(ctx, "on_record", None)
+    return check_claims(parsed, env, getattr(ctx, "log", lambda m: None), _stage(ctx, container, parsed),
+                        on_record=(lambda rec: hook("claims", rec)) if hook is not None else None)
 
 
 def _stage(ctx, container, parsed=()):

@@ -29,3 +29,6 @@ class StudyContext:
     seed: int = 20261212            # for every random admissible state, so runs are reproducible
     draw: bool = True               # figures are drawn only when a report format shows them
     stages: Any = None              # nhstudy.cache.stages.StageCache of the run (None: nothing reused)
+    # on_record(section, record): each record of a section as soon as it is made (a claim once decided),
+    # for what the run does with it before the stage ends (the PDF's formulas drawn meanwhile)
+    on_record: Callable[[str, dict], None] | None = None

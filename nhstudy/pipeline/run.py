@@ -439,20 +439,54 @@ def run_study(study_ref, out_dir=None, formats=None, baseline=None, quiet=False,
 def _run(ctx, study, staging, progress, timings, formats, base, started, command, baseline_path=None):
     ctx.out_dir = staging
     ctx.draw = bool({"html", "pdf"} & set(formats))     # json alone: no figure is drawn
-    sims, checks, timed = _simulate_stage(ctx, progress, staging, timings)
-    sols = _solutions_stage(ctx, progress, staging, timings)
-    forms, agreement = _formulations_stage(ctx, study, progress, timings)
-    records, section_errors = {}, {}
-    not_run = {}                     # stages left out when the run's total time limit was reached
-    symmetries = _symmetries_stage(ctx, study, progress, timings, not_run, section_errors)
-    _analyses_stage(ctx, study, staging, progress, timings, records, section_errors, not_run)
-    checks += _study_checks(study, sims, sols, timed, agreement, records, symmetries, section_errors)
-    passed = all(c["passed"] is not False for c in checks)
-    results = _results_record(ctx, study, staging, timings, started, command, passed, checks, forms, sims, sols,
-                              symmetries, records, section_errors)
-    exit_code = _exit_code(results, passed, not_run, base, baseline_path, progress)
+    equations = _equations_record(ctx, study, staging, timings)
+    predraw = _start_predrawing(ctx, staging, formats, equations[1])
+    try:
+        sims, checks, timed = _simulate_stage(ctx, progress, staging, timings)
+        sols = _solutions_stage(ctx, progress, staging, timings)
+        forms, agreement = _formulations_stage(ctx, study, progress, timings)
+        records, section_errors = {}, {}
+        not_run = {}                     # stages left out when the run's total time limit was reached
+        symmetries = _symmetries_stage(ctx, study, progress, timings, not_run, section_errors)
+        _analyses_stage(ctx, study, staging, progress, timings, records, section_errors, not_run)
+        checks += _study_checks(study, sims, sols, timed, agreement, records, symmetries, section_errors)
+        passed = all(c["passed"] is not False for c in checks)
+        results = _results_record(ctx, study, timings, started, command, passed, checks, forms, sims, sols,
+                                  symmetries, records, section_errors, equations)
+        exit_code = _exit_code(results, passed, not_run, base, baseline_path, progress)
+    finally:
+        if predraw is not None:
+            predraw.stop()               # before the PDF is typeset: what it drew is in the cache
     files = _write_outputs(ctx, results, staging, formats, progress)
     return RunOutcome(exit_code, staging, results, files)
+
+
+def _equations_record(ctx, study, staging, timings):
+    """(the derivation's record, the equations' record with the files of those too large to typeset,
+    written into ``staging``)."""
+    from ..derive.record import derivation_record, latex_blocks, write_equation_files
+    from ..report.sections import MAX_LATEX, MAX_OPS, MAX_TEXT
+    der = ctx.derivation
+    t0 = time.perf_counter()
+    (derivation, blocks), _ = ctx.stages.get(
+        "equations", "all", lambda: (derivation_record(der), latex_blocks(der, max_ops=MAX_OPS)),
+        formulations=study.formulations, status=der.status, max_ops=MAX_OPS)
+    equations = write_equation_files(blocks, staging, MAX_OPS, MAX_LATEX, MAX_TEXT)
+    timings["equations"] = time.perf_counter() - t0
+    return derivation, equations
+
+
+def _start_predrawing(ctx, staging, formats, equations):
+    """For a run with a PDF, a process drawing its formulas while the run computes
+    (nhstudy.report.predraw): the equations' now, each claim's once decided; None otherwise."""
+    if "pdf" not in formats:
+        return None
+    from ..report.predraw import start_predrawing
+    predraw = start_predrawing(staging)
+    if predraw is not None:
+        predraw.add({"equations": equations})
+        ctx.on_record = lambda section, record: predraw.add({section: [record]})
+    return predraw
 
 
 def _simulate_stage(ctx, progress, staging, timings):
@@ -615,18 +649,11 @@ def _solution_checks(study, sols) -> list:
     return checks
 
 
-def _results_record(ctx, study, staging, timings, started, command, passed, checks, forms, sims, sols,
-                    symmetries, records, section_errors) -> dict:
-    """The results.json record of the run (its equation files written into ``staging``)."""
-    from ..derive.record import derivation_record, latex_blocks, write_equation_files
-    from ..report.sections import MAX_LATEX, MAX_OPS, MAX_TEXT
+def _results_record(ctx, study, timings, started, command, passed, checks, forms, sims, sols,
+                    symmetries, records, section_errors, equations) -> dict:
+    """The results.json record of the run; ``equations``: (derivation record, equations record)."""
     der = ctx.derivation
-    t0 = time.perf_counter()
-    (derivation, blocks), _ = ctx.stages.get(
-        "equations", "all", lambda: (derivation_record(der), latex_blocks(der, max_ops=MAX_OPS)),
-        formulations=study.formulations, status=der.status, max_ops=MAX_OPS)
-    equations = write_equation_files(blocks, staging, MAX_OPS, MAX_LATEX, MAX_TEXT)
-    timings["equations"] = time.perf_counter() - t0
+    derivation, equations = equations
     files = [{"role": "study", "path": study.path, "sha256": study.sha256},
              {"role": "system", "path": os.path.normpath(study.model.path), "sha256": study.model.sha256}]
     results = {
