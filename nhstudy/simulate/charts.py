@@ -50,8 +50,33 @@ class ChartWatch:
             return None
         if self.closest is None or v[i] < self.closest[0]:
             self.closest = (float(v[i]), i, float(t))
-        if v[i] < CHART_LIMIT:
-            return (f"approached the coordinate singularity of {self.labels[i]}: |{self._text(i)}| = {v[i]:.3g} at "
+        return self._stop_message(t, v[i], i)
+
+    def update_steps(self, T, X):
+        """:meth:`update` over consecutive accepted steps (rows of X at times T) in one evaluation:
+        (i, message) of the first step it stops at, or None; the closest approach is followed up to
+        that step."""
+        if not self.labels:
+            return None
+        V = np.abs(np.asarray(self._f(T, X), dtype=float).reshape(len(T), -1))
+        idx = np.argmin(V, axis=1)                  # a NaN is its row's argmin: that row is skipped
+        v = V[np.arange(len(T)), idx]
+        finite = np.isfinite(v)
+        below = np.flatnonzero(finite & (v < CHART_LIMIT))
+        end = int(below[0]) + 1 if below.size else len(T)
+        rows = np.flatnonzero(finite[:end])
+        if rows.size:
+            j = rows[np.argmin(v[rows])]           # the first of the smallest, as step by step
+            if self.closest is None or v[j] < self.closest[0]:
+                self.closest = (float(v[j]), int(idx[j]), float(T[j]))
+        if below.size:
+            i = end - 1
+            return i, self._stop_message(T[i], v[i], int(idx[i]))
+        return None
+
+    def _stop_message(self, t, value, i):
+        if value < CHART_LIMIT:
+            return (f"approached the coordinate singularity of {self.labels[i]}: |{self._text(i)}| = {value:.3g} at "
                     f"t = {t:.6g} (it is 0 there and the angles stop describing the orientation; the angle rates grow "
                     f"as 1/|{self._text(i)}| and the run stops below {CHART_LIMIT:g}); orient the frame by a "
                     f"quaternion: [q0, q1, q2, q3] for a motion through it")

@@ -20,6 +20,7 @@ from ..core.boundary import describe
 from ..core.errors import NHStudyError
 from .base import solver_class
 from .charts import STOP_REASON, ChartWatch
+from .native_loop import native_steps
 from .stepdrift import StepDrift
 from .system import SimSystem
 
@@ -131,8 +132,12 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
         extra["step"] = solver.h
     watch = ChartWatch(problem)
     watch.update(t0, y0[:-1])
+    native = native_steps(problem, system, spec, solver, grid)
+    extra["loop"] = "native" if native is not None else "python"
     solver, status, message = _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, extra,
-                                         progress, max_steps, wall_seconds, started, t0, t1, watch)
+                                         progress, max_steps, wall_seconds, started, t0, t1, watch, native)
+    if native is not None and native.python_steps:
+        extra["python_steps"] = native.python_steps     # steps scipy took off the C loop's fast path
     if status == "failed" and (not ts or ts[-1] < solver.t) and np.all(np.isfinite(solver.y)):
         ts.append(float(solver.t))               # the state where it stopped: the trajectory so far
         ys.append(solver.y.copy())
@@ -151,10 +156,11 @@ def integrate(problem, spec, x0, *, progress=None, t0=0.0, max_steps=None, wall_
 
 
 def _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, extra, progress, max_steps,
-               wall_seconds, started, t0, t1, watch):
+               wall_seconds, started, t0, t1, watch, native=None):
     """Step ``solver`` to the end (or until it fails or reaches a limit), sampling it into ``ts``,
     ``ys``; returns (solver, status, message): the solver it ended with (a projection may restart
-    it) and how it ended."""
+    it) and how it ended. With ``native`` (a NativeSteps), chunks of steps are taken by the C loop
+    and a step off its fast path by the solver itself."""
     status, message = "ok", None
     k = 1                                         # next sample to produce
     last_report = 0.0
@@ -170,6 +176,18 @@ def _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, ext
                                              f"--total-time-limit)")
                 extra["wall_limited"] = True      # depends on the machine: never reused from a cache
                 break
+            if native is not None and native.hold == 0:
+                k, stop = _native_chunk(native, solver, system, drift, watch, k, max_steps, ts, ys, extra)
+                if stop is not None:
+                    status, message = stop
+                    break
+                if progress is not None and (solver.t - last_report) > 0.02 * (t1 - t0):
+                    last_report = solver.t
+                    progress((solver.t - t0) / (t1 - t0))
+                continue
+            if native is not None:
+                native.hold -= 1
+                native.python_steps += 1
             with np.errstate(all="ignore"):
                 solver.step()
             if solver.status == "failed":
@@ -200,6 +218,38 @@ def _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, ext
     except Exception as exc:  # noqa: BLE001 - whatever stops a step is a recorded failure, with the reason
         status, message = "failed", f"{_reason(exc)} in the step from t = {solver.t:.6g}"
     return solver, status, message
+
+
+def _native_chunk(native, solver, system, drift, watch, k, max_steps, ts, ys, extra):
+    """A chunk of steps by the C loop, then for all of them what the loop above does after each
+    step: the domain, the chart watch, the samples, the drift; returns (k, None) or, where a step
+    stops the run, (k, (status, message)) with the solver at that step, as the loop would leave it."""
+    start = (solver.t, solver.y)
+    m, code = native.run(solver, k, max_steps - _steps(solver))
+    if m == 0:
+        return k, None
+    T, Y = native.T[:m], native.Y[:m]
+    stop, why = None, None
+    found = system.domain_violation_steps(T, Y[:, :-1])
+    if found is not None:
+        stop, why = found[0], f"{found[1]} at t = {T[found[0]]:.6g}"
+    near = watch.update_steps(T[:stop], Y[:stop, :-1]) if stop != 0 else None
+    if near is not None:
+        stop, why = near
+        extra["stopped_by"] = STOP_REASON
+    kept = m if stop is None else stop                  # steps sampled and counted in the drift
+    if kept:
+        k_new = int(native.KS[kept - 1])
+        for i in range(k, k_new):
+            ts.append(float(native.grid[i]))
+            ys.append(native.samples[i].copy())
+        k = k_new
+        if drift is not None:
+            drift.update_steps(T[:kept], Y[:kept])
+    last = m - 1 if stop is None else stop
+    system.nfev += int(native.NF[last, 0 if stop is not None else 1])
+    native.commit(solver, start, last, whole=last == m - 1)
+    return k, (None if stop is None else ("failed", why))
 
 
 def _sample_step(spec, system, cls, make, solver, grid, k, stride, ts, ys):

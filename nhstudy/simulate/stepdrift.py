@@ -75,6 +75,23 @@ class StepDrift:
                 self.velocity[rows] = np.maximum(self.velocity[rows], np.abs(out[:, 1 + nh:]).max(axis=1))
         self.steps[rows] += 1
 
+    def update_steps(self, T, Y):
+        """:meth:`update` of a single run over consecutive accepted steps (rows of Y at times T) in
+        one evaluation: the same maxima (a NaN kept) and step count."""
+        T, Y = np.asarray(T, dtype=float), np.asarray(Y, dtype=float)
+        if len(T) == 1:
+            self._update_one(float(T[0]), Y[0])
+            return
+        with np.errstate(all="ignore"):
+            out = self._values(T, Y[:, :-1])
+            self.energy[0] = np.maximum(self.energy[0], (np.abs(out[:, 0] - self._e0 - Y[:, -1]) / self._s0).max())
+            nh = self._nh
+            if nh:
+                self.position[0] = np.maximum(self.position[0], np.abs(out[:, 1:1 + nh]).max())
+            if self._m:
+                self.velocity[0] = np.maximum(self.velocity[0], np.abs(out[:, 1 + nh:]).max())
+        self.steps[0] += len(T)
+
     def _update_one(self, t, y):
         """The same for one run, in Python floats (a few microseconds a step)."""
         buf = self._buf

@@ -233,6 +233,31 @@ class SimSystem:
         previous = getattr(self, "_domain_last", None) if step else None
         if step:
             self._domain_last = (float(t), vals)
+        return self._domain_message(t, vals, previous)
+
+    def domain_violation_steps(self, T, X):
+        """:meth:`domain_violation` with ``step`` over consecutive accepted steps (rows of X at
+        times T) in one evaluation: (i, message) of the first step it stops at, or None; the
+        previous step is then the row it stopped at (or the last)."""
+        if self._domain_f is None:
+            return None
+        V = np.asarray(self._domain_f(T, X), dtype=float).reshape(len(T), -1)
+        nonzero = np.array([k == "nonzero" for _, k in self._domain])
+        last = getattr(self, "_domain_last", None)
+        before = np.vstack((last[1] if last is not None else np.full(V.shape[1], np.nan), V[:-1]))
+        t_before = np.concatenate(([last[0] if last is not None else np.nan], T[:-1]))
+        with np.errstate(invalid="ignore"):          # a screen: every row domain_violation stops at, maybe more
+            flagged = (~np.isfinite(V) | (nonzero & (np.abs(V) < 1e-8)) | (~nonzero & (V <= 0))
+                       | (nonzero & (t_before < T)[:, None] & (V * before < 0))).any(axis=1)
+        for i in np.flatnonzero(flagged):
+            why = self._domain_message(T[i], V[i], (t_before[i], before[i]) if i or last is not None else None)
+            if why:
+                self._domain_last = (float(T[i]), V[i])
+                return int(i), why
+        self._domain_last = (float(T[-1]), V[-1])
+        return None
+
+    def _domain_message(self, t, vals, previous):
         from ..input.expr import to_text
         for i, ((e, kind), v) in enumerate(zip(self._domain, vals)):
             if not np.isfinite(v):
@@ -245,4 +270,3 @@ class SimSystem:
             if kind == "positive" and v <= 0:
                 return f"left the domain of the equations: {to_text(e)} = {v:.3g} <= 0 (under a root)"
         return None
-
