@@ -5,7 +5,9 @@
 The n-link pendulum on a cart, t = 0..10, DOP853, rtol 1e-10, atol 1e-12, 1000 samples, from the
 same initial state, in one run:
   * nhstudy: ``nhstudy.simulate.integrate`` on the compiled problem (its driver: dense output once per
-    step, drift measured at every accepted step, the energy-work integral carried along);
+    step, drift measured at every accepted step, the energy-work integral carried along), backend
+    llvm; with backend c stepped by the Python loop (scipy's solver, ``native_loop.ENABLED = False``);
+    and with backend c stepped by the C loop (nhstudy.simulate.native_loop, the default there);
   * the peer: ``scipy.integrate.solve_ivp(method="DOP853", t_eval=...)`` on PyDy's cython
     right-hand side of the same model (KanesMethod, the minimal mass-matrix form), its result copied
     at each call (PyDy reuses one output array, which breaks DOP853's stages);
@@ -32,6 +34,7 @@ import nlink  # noqa: E402
 from bench_nlink import kane_side, nhstudy_side  # noqa: E402
 
 import nhstudy  # noqa: E402
+from nhstudy.simulate import native_loop  # noqa: E402
 
 
 def main(argv=None):
@@ -63,24 +66,35 @@ def main(argv=None):
         # keeps its stages, so without one its error estimate is wrong (12x the steps, another path)
         return np.array(k["f_cy"](x, t, p))
 
-    ours_s, c_s, peer_s, res, res_c, sol = [], [], [], None, None, None
+    ours_s, c_s, loop_s, peer_s, res, res_c, res_loop, sol = [], [], [], [], None, None, None, None
     for _ in range(args.repeat):          # interleaved, so a busy moment costs both sides alike
         t0 = time.perf_counter()
         res = integrate(problem, spec, x0)
         ours_s.append(time.perf_counter() - t0)
         if native is not None:
+            native_loop.ENABLED = False
             t0 = time.perf_counter()
             res_c = integrate(native, spec, x0)
             c_s.append(time.perf_counter() - t0)
+            native_loop.ENABLED = True
+            t0 = time.perf_counter()
+            res_loop = integrate(native, spec, x0)
+            loop_s.append(time.perf_counter() - t0)
         calls[0] = 0
         t0 = time.perf_counter()
         sol = solve_ivp(f, (0.0, 10.0), x0, method="DOP853", rtol=1e-10, atol=1e-12, t_eval=t_eval)
         peer_s.append(time.perf_counter() - t0)
-    if res.status != "ok" or not sol.success or (res_c is not None and res_c.status != "ok"):
-        print(f"FAIL: a run failed: nhstudy {res.status} {res.message}; solve_ivp {sol.message}", file=sys.stderr)
+    runs = [r for r in (res, res_c, res_loop) if r is not None]
+    if not sol.success or any(r.status != "ok" for r in runs):
+        print(f"FAIL: a run failed: nhstudy {[(r.status, r.message) for r in runs]}; solve_ivp {sol.message}",
+              file=sys.stderr)
+        return 1
+    if res_loop is not None and (res_c.extra["loop"], res_loop.extra["loop"]) != ("python", "native"):
+        print(f"FAIL: the loops were {res_c.extra['loop']} and {res_loop.extra['loop']}", file=sys.stderr)
         return 1
     diff = float(np.abs(res.X - sol.y.T).max())
     diff_c = float(np.abs(res_c.X - sol.y.T).max()) if res_c is not None else None
+    diff_loop = float(np.abs(res_loop.X - res_c.X).max()) if res_loop is not None else None
     ours, peer = min(ours_s), min(peer_s)
     text = "\n".join([
         "# The simulation driver: nhstudy vs solve_ivp on PyDy-Cython",
@@ -94,13 +108,20 @@ def main(argv=None):
         "|---|---|---|---|",
         f"| nhstudy `integrate` (drift at every step, energy-work integral) | {ours:.3f} | {ours / peer:.2f} | "
         f"{res.nfev} |",
-    ] + ([f"| the same with backend c (the rhs one C function) | {min(c_s):.3f} | {min(c_s) / peer:.2f} | "
-          f"{res_c.nfev} |"] if res_c is not None else []) + [
+    ] + ([f"| the same with backend c (the rhs one C function), the Python loop | {min(c_s):.3f} | "
+          f"{min(c_s) / peer:.2f} | {res_c.nfev} |",
+          f"| the same with backend c, the C step loop (`extra[\"loop\"] = \"native\"`) | {min(loop_s):.4f} | "
+          f"{min(loop_s) / peer:.3f} | {res_loop.nfev} |"] if res_c is not None else []) + [
         f"| `solve_ivp` on PyDy-Cython's rhs (the peer) | {peer:.3f} | 1.00 | {calls[0]} |",
         "",
         f"Largest difference of the sampled states from the peer's: {diff:.1e}"
         + (f" (backend c: {diff_c:.1e})" if diff_c is not None else "") +
-        ". Target of issue 11: at most 1.0x the peer.",
+        ". Target of issue 11: at most 1.0x the peer."
+        + (f" The C step loop against the Python loop on the same C rhs: {res_loop.nsteps} and {res_c.nsteps} "
+           f"accepted steps, {res_loop.nfev} and {res_c.nfev} evaluations, samples apart by at most "
+           f"{diff_loop:.1e}. Target of issue 26: the C step loop at most 0.2x the peer: "
+           f"{min(loop_s) / peer:.3f}x, {'met' if min(loop_s) <= 0.2 * peer else 'NOT met'}."
+           if res_loop is not None else " (No C compiler here: the backend c rows are missing.)"),
         "",
     ])
     Path(args.out).write_text(text)
