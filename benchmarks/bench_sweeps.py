@@ -9,7 +9,12 @@
    batched one is wrong (exit 1); if not, the motion is too sensitive for rtol 1e-10 to decide it,
    and the report says so.
 
-2. Workers, for the default of ``--workers``: the rolling coin's stability map
+2. Backend c (``NHSTUDY_BACKEND=c``): the same Monte Carlo stage with its problems compiled for
+   backend c, whose members step in the C step loop one after the other (nhstudy.simulate.native_loop;
+   the default there), against the lockstep on the same C right-hand side
+   (``native_loop.ENABLED = False``). Checked as in 1.
+
+3. Workers, for the default of ``--workers``: the rolling coin's stability map
    (studies/rolling_coin_map.yaml: 57 x 19 relative equilibria) and a Monte Carlo of heavier points
    (the rattleback, ``--samples`` runs of 15 s, ``batch: false`` so that it is several chunks),
    serially and on a dask LocalCluster of 2 worker processes; and the cluster's fixed cost (its
@@ -22,7 +27,10 @@
    system and follow the family: what a script would do without runtime parameters) is timed too,
    its boundaries checked against the engine's to 1e-8.
 
-    python benchmarks/bench_sweeps.py [--samples 20] [--out benchmarks/SWEEPS.md]
+    python benchmarks/bench_sweeps.py [--samples 20] [--out benchmarks/SWEEPS.md] [--native-only]
+
+``--native-only`` runs 2 alone and puts its section into the existing ``--out`` file in place of its
+previous one (the other sections are kept as they were measured).
 
 Needs dask.distributed (pip install '.[cluster]'). Read the ratios, not the absolute times: other
 work on the machine inflates them all (wall and this process's CPU seconds are both given).
@@ -43,6 +51,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import nhstudy  # noqa: E402
 from nhstudy.core.context import StudyContext  # noqa: E402
 from nhstudy.equilibria.run import _specs, solve_entry  # noqa: E402
+from nhstudy.simulate import native_loop  # noqa: E402
 from nhstudy.study.load import load_study  # noqa: E402
 from nhstudy.sweeps import run as run_sweeps  # noqa: E402
 
@@ -151,6 +160,80 @@ def montecarlo_stage(lines):
     return ok
 
 
+NATIVE_HEADING = "## Backend c: the members in the C step loop against the lockstep"
+
+
+def members_alone(study, sweep):
+    """((wall, CPU seconds, steps) in the C step loop, the same in lockstep): the members' integration alone."""
+    from nhstudy.numeric import compile as compile_problem
+    from nhstudy.simulate.initial import initial_problems
+    from nhstudy.sweeps import montecarlo_shared
+    from nhstudy.sweeps.members import integrate_members
+    from nhstudy.sweeps.work import draw_sample
+    shared = montecarlo_shared(context(study), sweep, "members")
+    problem = compile_problem(shared["equations"], shared["parameters"], backend="c")
+    spec = shared["simulation"]
+    X0 = [initial_problems(problem, {**spec.initial, **draw_sample(shared["vary"], shared["seed"], i)},
+                           project=spec.project)[0] for i in range(sweep.samples)]
+    out = []
+    for enabled in (True, False):
+        native_loop.ENABLED = enabled
+        t0, c0 = time.perf_counter(), time.process_time()
+        results = integrate_members(problem, spec, X0, shared["time_limit"])
+        out.append((time.perf_counter() - t0, time.process_time() - c0, sum(r.nsteps for r in results)))
+    native_loop.ENABLED = True
+    return out
+
+
+def native_stage(lines):
+    """The Monte Carlo stage with backend c: each member in the C step loop (the default there)
+    against the lockstep on the same C right-hand side."""
+    study = load_study("rattleback_reversals")
+    sweep = study.sweeps[0]
+    from nhstudy.sweeps import work
+    before = os.environ.get("NHSTUDY_BACKEND")
+    os.environ["NHSTUDY_BACKEND"] = "c"
+    work._STATE.clear()                   # the chunks' compiled problem (by the sweep's key): for backend c
+    try:
+        runs = {}
+        for label, enabled in (("C step loop, one member after another (default)", True),
+                               ("lockstep on the C right-hand side", False)):
+            native_loop.ENABLED = enabled
+            runs[label] = timed(study)
+        members = members_alone(study, sweep)
+    finally:
+        native_loop.ENABLED = True
+        work._STATE.clear()
+        if before is None:
+            os.environ.pop("NHSTUDY_BACKEND")
+        else:
+            os.environ["NHSTUDY_BACKEND"] = before
+    (n, nw, nc), (k, kw, kc) = runs.values()
+    if "C step loop" not in n["summary"]["integration"] or "batched" not in k["summary"]["integration"]:
+        print(f"FAIL: the stages integrated as {n['summary']['integration']!r} and {k['summary']['integration']!r}",
+              file=sys.stderr)
+        return False
+    differ, worst = compare_montecarlo(n, k)
+    lines += [NATIVE_HEADING, "",
+              f"The same stage ({sweep.samples} runs of {n['t_end']:g} s, DOP853, rtol 1e-10) with its problems "
+              f"compiled for backend c (`NHSTUDY_BACKEND=c`), this process; ratios against the lockstep on the same "
+              f"C right-hand side.", "",
+              "| path | wall [s] | ratio | CPU [s] | ratio |", "|---|---|---|---|---|"]
+    for label, (rec, w, c) in runs.items():
+        lines.append(f"| {label} | {w:.1f} | {w / kw:.2f} | {c:.1f} | {c / kc:.2f} |")
+    (tn, cn, sn), (tk, ck, sk) = members
+    lines += ["", f"The stage includes what both paths do once (the derivation, the C build, the records). The "
+                  f"members' integration alone (`integrate_members` on the same compiled problem, the {sweep.samples} "
+                  f"initial states): {tn:.2f} s wall, {cn:.2f} s CPU in the C step loop against {tk:.2f} s and "
+                  f"{ck:.2f} s in lockstep ({tn / tk:.3f}x wall, {cn / ck:.3f}x CPU), {sn} and {sk} accepted steps "
+                  f"in all."]
+    lines += ["", f"Outcomes: {sweep.samples - len(differ)} of {sweep.samples} samples have the same status and the "
+                  f"same {' / '.join(BOOLEAN_OUTCOMES)} either way (indices that differ: {differ or 'none'}); "
+                  f"t_first differs by at most {worst:.2e} s. Each member takes its own run's steps either way "
+                  f"(scipy's step logic; in C, the stages added in another order).", ""]
+    return worst <= 1e-6
+
+
 def workers_stage(lines, samples):
     ok = True
     coin = load_study("rolling_coin_map")
@@ -201,10 +284,24 @@ def main():
     ap.add_argument("--samples", type=int, default=20, help="rattleback samples for the workers comparison")
     ap.add_argument("--skip-workers", action="store_true")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parent / "SWEEPS.md"))
+    ap.add_argument("--native-only", action="store_true", help="only the backend-c section, into --out")
     args = ap.parse_args()
     os.environ.setdefault("NHSTUDY_NO_CACHE", "1")
     lines = []
+    if args.native_only:
+        ok = native_stage(lines)
+        old = Path(args.out).read_text() if Path(args.out).exists() else ""
+        head, _, rest = old.partition(NATIVE_HEADING)
+        tail = rest[rest.find("\n## "):] if "\n## " in rest else ""
+        if not rest:                        # no section yet: before the workers' (or at the end)
+            head, sep, tail = old.partition("## Workers")
+            tail = sep + tail
+        text = head.rstrip("\n") + "\n\n" + "\n".join(lines) + "\n" + tail.lstrip("\n") if old else "\n".join(lines) + "\n"
+        Path(args.out).write_text(text)
+        print("\n".join(lines))
+        sys.exit(0 if ok else 1)
     ok = montecarlo_stage(lines)
+    ok = native_stage(lines) and ok
     if not args.skip_workers:
         ok = workers_stage(lines, args.samples) and ok
     lines += [f"({platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, nhstudy "

@@ -31,22 +31,30 @@ import numpy as np
 
 from ..numeric.native import LOOP_METHODS
 
-__all__ = ["NativeSteps", "native_steps"]
+__all__ = ["NativeSteps", "native_steps", "takes_native_loop"]
 
 _FINISHED, _FALLBACK = 1, 2
 CHUNK_MAX = 2048        # steps per call at most; the chunk grows from 16 while a call takes < 20 ms
 ENABLED = True          # False: every run steps in the Python loop (the benchmark's and the tests' twin)
 
 
+def takes_native_loop(problem, spec, system=None) -> bool:
+    """Whether :func:`nhstudy.simulate.integrate` steps ``spec`` on ``problem`` in the C loop."""
+    if not ENABLED or getattr(problem, "_native", None) is None or spec.method not in LOOP_METHODS \
+            or spec.stabilize != "none":
+        return False
+    if system is None:
+        from .system import SimSystem
+        system = SimSystem(problem, domain=False)
+    return not system.has_work or system._power_with_rhs    # else dW/dt needs more than the core's power
+
+
 def native_steps(problem, system, spec, solver, grid):
     """A :class:`NativeSteps` for this run, or None where the Python loop is the one to step it."""
-    native = getattr(problem, "_native", None)
     s = getattr(solver, "_s", None)
-    if not ENABLED or native is None or spec.method not in LOOP_METHODS or spec.stabilize != "none" or s is None:
+    if s is None or not takes_native_loop(problem, spec, system):
         return None
-    if system.has_work and not system._power_with_rhs:      # dW/dt needs more than the core's power
-        return None
-    if s.direction != 1 or s.y.dtype != np.float64 or len(s.y) != 2 * problem.n + 1:
+    if s.direction != 1 or s.t_bound <= s.t or s.y.dtype != np.float64 or len(s.y) != 2 * problem.n + 1:
         return None
     return NativeSteps(problem, solver, grid, power=system._power_with_rhs)
 

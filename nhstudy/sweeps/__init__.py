@@ -224,13 +224,22 @@ def _montecarlo(ctx, sweep, key, folder, workers, scheduler, stop_after):
     summary = {"points": len(points), "ok": statuses.count("ok"), "failed": statuses.count("failed"),
                "chunks": engine["chunks"], "reused_chunks": engine["reused"], "engine": engine["engine"],
                "workers": engine.get("workers", 1), "seed": seed,
-               "integration": integration_mode(sim, sweep.batch), "samples_per_chunk": per_chunk}
+               "integration": integration_mode(sim, sweep.batch, native=_native_backend()),
+               "samples_per_chunk": per_chunk}
     if "note" in engine:
         summary["note"] = engine["note"]
     return {"kind": "montecarlo", "simulation": sweep.simulation, "samples": sweep.samples,
             "vary": [{"name": n, "distribution": k, "parameters": list(a)} for n, k, a in sweep.vary],
             "records": dict(sweep.texts), "t_end": sim.t_end, "time_limit": sweep.time_limit,
             "points": points, "statistics": statistics, "summary": summary}
+
+
+def _native_backend() -> bool:
+    """Whether the chunks' problems are compiled for backend c (nhstudy.sweeps.work compiles them
+    for the default backend), so that their members step in C."""
+    from ..numeric.backend import default_backend
+    from ..simulate import native_loop
+    return native_loop.ENABLED and default_backend() == "c"
 
 
 def _write_csv(out_dir: Path, sweep, rec) -> str:

@@ -22,6 +22,12 @@ tolerance's global consequence of its own run.)
 
 **Serial** (other methods, stabilized runs, or ``batch=False``: a sweep's ``batch: false``): one
 :func:`nhstudy.simulate.integrate` per member, each under the per-point limit.
+
+**In the C step loop** (a batchable method on a problem compiled for backend c, whose runs step in
+C: nhstudy.simulate.native_loop): one :func:`nhstudy.simulate.integrate` per member as well, each
+member's own steps in C, instead of the lockstep: 3.4 s of CPU against 16.7 s for the lockstep on
+the same C right-hand side (the 60 rattleback_reversals members of 15 s, the same steps each;
+benchmarks/SWEEPS.md).
 """
 from __future__ import annotations
 
@@ -32,6 +38,8 @@ __all__ = ["integrate_members", "batchable", "integration_mode"]
 
 LOCKSTEP = ("each member its own steps (scipy's step logic and error control per member, as its single run), "
             "the stages of all members in one vectorised call of the right-hand side")
+NATIVE = ("each member alone in the C step loop of its backend-c right-hand side (scipy's step logic and error "
+          "control, as its single run)")
 
 
 def batchable(spec) -> bool:
@@ -40,10 +48,11 @@ def batchable(spec) -> bool:
     return spec.method in LOCKSTEP_METHODS and spec.stabilize == "none"
 
 
-def integration_mode(spec, batch: bool = True) -> str:
-    """How a Monte Carlo sweep of ``spec`` integrates its members, in words (for the summary)."""
+def integration_mode(spec, batch: bool = True, native: bool = False) -> str:
+    """How a Monte Carlo sweep of ``spec`` integrates its members, in words (for the summary);
+    ``native``: its problems are compiled for backend c."""
     if batch and batchable(spec):
-        return f"batched per chunk ({spec.method}; {LOCKSTEP})"
+        return f"{spec.method}; {NATIVE}" if native else f"batched per chunk ({spec.method}; {LOCKSTEP})"
     why = ("batch: false" if not batch else
            f"stabilize: {spec.stabilize}" if spec.stabilize != "none" else f"{spec.method} is not batched")
     return f"serial, one integration per member ({why})"
@@ -54,7 +63,8 @@ def integrate_members(problem, spec, X0, per_point_seconds: float, *, batch: boo
     """The SimResult of each initial state in ``X0`` (a list of states), in order."""
     if not len(X0):
         return []
-    if batch and batchable(spec):
+    from ..simulate.native_loop import takes_native_loop
+    if batch and batchable(spec) and not takes_native_loop(problem, spec):
         from ..simulate.lockstep import integrate_lockstep
         # the chunk's members share one clock: the per-point limit times the members, never past
         # --time-limit (``stage_seconds``, as the main process has it: a worker does not know it)

@@ -156,3 +156,28 @@ def test_the_bundled_rattleback_sweep_batched_has_the_serial_outcomes():
         if q["outcomes"]["t_first"] is not None:
             assert p["outcomes"]["t_first"] == pytest.approx(q["outcomes"]["t_first"], abs=1e-9)
     assert {p["outcomes"]["ever_reversed"] for p in serial["points"]} == {True, False}
+
+
+def test_with_backend_c_each_member_steps_in_the_c_loop(wobble, monkeypatch):
+    from nhstudy.numeric.native import native_unavailable
+    from nhstudy.sweeps import work
+    if native_unavailable():
+        pytest.skip(f"the c backend is not available: {native_unavailable()}")
+    ctx, sweep = wobble
+    b_runs, _, sim = _members(ctx, sweep, True)                   # llvm: the lockstep
+    monkeypatch.setenv("NHSTUDY_BACKEND", "c")
+    work._STATE.clear()                                           # the chunks' problem, compiled for c
+    try:
+        native = _sweep(ctx, sweep)
+        c_runs, problem, _ = _members(ctx, sweep, True)
+    finally:
+        work._STATE.clear()
+    assert problem._native is not None
+    assert native["summary"]["integration"].startswith("DOP853; each member alone in the C step loop")
+    assert all(r.extra["loop"] == "native" and not r.extra.get("lockstep") for r in c_runs)
+    # each member its own run's steps either way (scipy's step logic, in C or per member in lockstep)
+    assert [r.nsteps for r in c_runs] == [r.nsteps for r in b_runs] and [r.nfev for r in c_runs] == [r.nfev for r in b_runs]
+    for c, b in zip(c_runs, b_runs):
+        assert c.ok and np.array_equal(c.t, b.t)
+        np.testing.assert_allclose(c.X, b.X, rtol=0, atol=1e-9 * max(1.0, float(np.abs(b.X).max())))
+    assert [p["status"] for p in native["points"]] == ["ok"] * sweep.samples
