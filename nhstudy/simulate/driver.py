@@ -222,34 +222,50 @@ def _step_loop(spec, system, cls, make, solver, drift, grid, stride, ts, ys, ext
 
 def _native_chunk(native, solver, system, drift, watch, k, max_steps, ts, ys, extra):
     """A chunk of steps by the C loop, then for all of them what the loop above does after each
-    step: the domain, the chart watch, the samples, the drift; returns (k, None) or, where a step
-    stops the run, (k, (status, message)) with the solver at that step, as the loop would leave it."""
+    step: the domain, the chart watch, the drift, the samples; returns (k, None) or, where a step
+    stops the run, (k, (status, message)) with the solver at that step, as the loop would leave it.
+    Should a check raise, the chunk is dropped and the rest of the run is the Python loop's, which
+    then meets the error at its own step."""
     start = (solver.t, solver.y)
     m, code = native.run(solver, k, max_steps - _steps(solver))
     if m == 0:
         return k, None
     T, Y = native.T[:m], native.Y[:m]
-    stop, why = None, None
-    found = system.domain_violation_steps(T, Y[:, :-1])
-    if found is not None:
-        stop, why = found[0], f"{found[1]} at t = {T[found[0]]:.6g}"
-    near = watch.update_steps(T[:stop], Y[:stop, :-1]) if stop != 0 else None
-    if near is not None:
-        stop, why = near
-        extra["stopped_by"] = STOP_REASON
-    kept = m if stop is None else stop                  # steps sampled and counted in the drift
+    saved = (getattr(system, "_domain_last", None), watch.closest)
+    try:
+        stop, why, by = _chunk_checks(system, watch, T, Y)
+        kept = m if stop is None else stop              # steps sampled and counted in the drift
+        if kept and drift is not None:
+            drift.update_steps(T[:kept], Y[:kept])
+    except Exception:  # noqa: BLE001 - the Python loop takes these steps again and records what happens
+        system._domain_last, watch.closest = saved
+        native.hold = max_steps
+        return k, None
+    if by:
+        extra["stopped_by"] = by
     if kept:
         k_new = int(native.KS[kept - 1])
         for i in range(k, k_new):
             ts.append(float(native.grid[i]))
             ys.append(native.samples[i].copy())
         k = k_new
-        if drift is not None:
-            drift.update_steps(T[:kept], Y[:kept])
     last = m - 1 if stop is None else stop
-    system.nfev += int(native.NF[last, 0 if stop is not None else 1])
+    system.nfev += int(native.NF[last, 0 if stop is not None else 1])    # a stopped step: no interpolant
     native.commit(solver, start, last, whole=last == m - 1)
     return k, (None if stop is None else ("failed", why))
+
+
+def _chunk_checks(system, watch, T, Y):
+    """(the step that stops the run or None, why, stopped_by): the domain, then the chart watch on
+    the steps before the domain's stop."""
+    stop, why, by = None, None, None
+    found = system.domain_violation_steps(T, Y[:, :-1])
+    if found is not None:
+        stop, why = found[0], f"{found[1]} at t = {T[found[0]]:.6g}"
+    near = watch.update_steps(T[:stop], Y[:stop, :-1]) if stop != 0 else None
+    if near is not None:
+        (stop, why), by = near, STOP_REASON
+    return stop, why, by
 
 
 def _sample_step(spec, system, cls, make, solver, grid, k, stride, ts, ys):

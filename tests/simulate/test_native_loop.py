@@ -195,3 +195,14 @@ def test_chunk_checks_equal_the_checks_step_by_step(spinner, tmp_path):
         d1.update(t, y[None, :])
     d2.update_steps(np.arange(6.0), Y)
     assert d1.record() == d2.record()
+
+
+def test_a_check_that_raises_hands_the_run_to_the_python_loop(monkeypatch, damped):
+    def boom(self, T, Y):
+        raise RuntimeError("a check that cannot be evaluated")
+    monkeypatch.setattr(StepDrift, "update_steps", boom)
+    a = integrate(damped, spec(method="RK45"), X0)
+    monkeypatch.setattr(native_loop, "ENABLED", False)
+    b = integrate(damped, spec(method="RK45"), X0)
+    assert a.status == b.status == "ok" and a.extra["python_steps"] == a.nsteps == b.nsteps
+    assert a.nfev == b.nfev and np.array_equal(a.X, b.X) and a.extra["step_drift"] == b.extra["step_drift"]
