@@ -576,8 +576,7 @@ ROWS(solve_rows, solve, %(ncore)d, %(nsol)d)
 %(loop)s
 
 static PyMethodDef methods[] = {
-    {"steps", (PyCFunction)(void (*)(void))steps, METH_FASTCALL, "accepted Runge-Kutta steps"},
-    {"rhs", (PyCFunction)(void (*)(void))rhs, METH_FASTCALL, "the right-hand side"},
+%(loop_entry)s    {"rhs", (PyCFunction)(void (*)(void))rhs, METH_FASTCALL, "the right-hand side"},
     {"core_rows", (PyCFunction)(void (*)(void))core_rows, METH_FASTCALL, "the core at N points"},
     {"solve_rows", (PyCFunction)(void (*)(void))solve_rows, METH_FASTCALL, "the unrolled solve at N points"},
     {NULL, NULL, 0, NULL}
@@ -630,6 +629,17 @@ def _tableaus() -> str:
     return "\n".join(out)
 
 
+def _loop_fields() -> dict:
+    """The step loop's code and its entry in the module's method table; none where scipy's tables
+    are not of the shapes it was written for (the right-hand side is built all the same)."""
+    try:
+        loop = _LOOP % {"tableaus": _tableaus()}
+    except (RuntimeError, AttributeError, ImportError):
+        return {"loop": "", "loop_entry": ""}
+    return {"loop": loop, "loop_entry": '    {"steps", (PyCFunction)(void (*)(void))steps, METH_FASTCALL, '
+                                         '"accepted Runge-Kutta steps"},\n'}
+
+
 class NativeBlock:
     """One block of the C module (the core, or the unrolled solve) as the compiled vectors of
     backend.Compiled are used: ``f(values)`` for one point or rows of points, ``into(values, out)``
@@ -656,7 +666,7 @@ class NativeRhs:
 
     def __init__(self, module, source, sizes):
         self.module, self.source = module, source
-        self.steps = module.steps          # the Runge-Kutta step loop (nhstudy.simulate.native_loop)
+        self.steps = getattr(module, "steps", None)    # the Runge-Kutta step loop (simulate/native_loop.py)
         nbuf, ncore, nsol = sizes
         self.core = NativeBlock(module.core_rows, nbuf, ncore)
         self.solve = NativeBlock(module.solve_rows, ncore, nsol)
@@ -687,7 +697,7 @@ def build_native(core_args, core_exprs, solve_args, solve_exprs, n: int, rtol: f
                   nwork=max(n_core, n_solve, 1),
                   constants=", ".join(f"{c:.17g}" for c in constants) or "0.0",
                   nbuf=len(core_args), ncore=len(core_exprs), nx=2 * n, nsol=len(solve_exprs),
-                  flag0=2 * n, flag1=2 * n + 1, rtol=float(rtol), loop=_LOOP % {"tableaus": _tableaus()})
+                  flag0=2 * n, flag1=2 * n + 1, rtol=float(rtol), **_loop_fields())
     digest = hashlib.sha256(repr(sorted(fields.items())).encode()).hexdigest()[:16]
     name = f"_nhstudy_rhs_{digest}"
     source = _TEMPLATE % dict(fields, name=name)

@@ -40,7 +40,8 @@ ENABLED = True          # False: every run steps in the Python loop (the benchma
 
 def takes_native_loop(problem, spec, system=None) -> bool:
     """Whether :func:`nhstudy.simulate.integrate` steps ``spec`` on ``problem`` in the C loop."""
-    if not ENABLED or getattr(problem, "_native", None) is None or spec.method not in LOOP_METHODS \
+    native = getattr(problem, "_native", None)
+    if not ENABLED or native is None or native.steps is None or spec.method not in LOOP_METHODS \
             or spec.stabilize != "none":
         return False
     if system is None:

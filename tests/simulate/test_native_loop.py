@@ -206,3 +206,18 @@ def test_a_check_that_raises_hands_the_run_to_the_python_loop(monkeypatch, dampe
     b = integrate(damped, spec(method="RK45"), X0)
     assert a.status == b.status == "ok" and a.extra["python_steps"] == a.nsteps == b.nsteps
     assert a.nfev == b.nfev and np.array_equal(a.X, b.X) and a.extra["step_drift"] == b.extra["step_drift"]
+
+
+def test_without_scipys_tables_the_rhs_is_c_and_the_loop_python(monkeypatch, tmp_path):
+    from nhstudy.numeric import native
+
+    def changed():
+        raise RuntimeError("scipy's DOP853 tables are not of the shape the C step loop was written for")
+    monkeypatch.setattr(native, "_tableaus", changed)
+    p = _problem(tmp_path, FALL)
+    assert p._native is not None and p._native.steps is None
+    r = integrate(p, spec(t_end=1.0), np.array([1.0, 0.0]))
+    assert r.status == "ok" and r.extra["loop"] == "python"
+    # u^2/2 - 1/x = -1 from rest at x = 1: t(x) = sqrt(x (1 - x)) + arccos(sqrt(x)) over sqrt(2)
+    x = r.X[-1, 0]
+    assert (math.sqrt(x * (1 - x)) + math.acos(math.sqrt(x))) / math.sqrt(2) == pytest.approx(1.0, rel=1e-8)
