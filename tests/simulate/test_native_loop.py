@@ -165,8 +165,31 @@ def test_what_the_native_loop_does_not_take_steps_in_python(damped, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def spinner(tmp_path_factory):
-    return _problem(tmp_path_factory.mktemp("spinner"), SPINNER, backend=None)
+def spinner_eq(tmp_path_factory):
+    path = tmp_path_factory.mktemp("spinner") / "spinner.yaml"
+    path.write_text(SPINNER)
+    return derive(load_system(path), ["lagrange_dalembert"]).primary
+
+
+@pytest.fixture(scope="module")
+def spinner(spinner_eq):
+    return compile(spinner_eq)
+
+
+def test_gimbal_lock_stops_the_c_loop_where_it_stops_the_python_loop(monkeypatch, spinner_eq):
+    # nearly a steady rotation about the body's x axis: b = 1.5 + t reaches pi/2 (cos b = 0, the
+    # ZXY chart's singularity) near t = 0.0708, where the outer rates grow as 1/cos(b)
+    p = compile(spinner_eq, backend="c")
+    a, b = both(monkeypatch, p, spec(t_end=3.0, samples=200), np.array([0.0, 1.5, 0.0, 0.001, 1.0, 0.002]))
+    assert a.status == b.status == "failed" and a.extra["stopped_by"] == b.extra["stopped_by"] == "coordinate_singularity"
+    assert a.message.split(" = ")[0] == b.message.split(" = ")[0] and "|cos(b)|" in a.message
+    assert a.nsteps == b.nsteps and a.nfev == b.nfev
+    # next to the singularity the motion amplifies rounding: the stops agree to ~1e-5
+    assert a.t_stopped == pytest.approx(b.t_stopped, rel=1e-4)
+    assert abs(a.t_stopped - (np.pi / 2 - 1.5)) < 1e-3
+    assert a.extra["coordinate_singularity"]["closest"] < 1e-4
+    assert len(a.t) == len(b.t)
+    np.testing.assert_allclose(a.X[:-1], b.X[:-1], rtol=1e-9, atol=1e-12)
 
 
 def test_chunk_checks_equal_the_checks_step_by_step(spinner, tmp_path):
