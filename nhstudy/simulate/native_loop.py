@@ -1,5 +1,5 @@
 """The step loop of RK45, RK23 and DOP853 in compiled code, for a problem whose right-hand side is
-C (backend ``c``, numeric/native.py).
+C (backend ``c``: numeric/native.py builds it, numeric/rk_loop.py is its C).
 
 Through scipy a step of DOP853 on the 10-link pendulum costs about 12 evaluations of 0.9 us in the
 C function and about 100 us of Python around them. The same module that holds the right-hand side

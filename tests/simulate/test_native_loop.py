@@ -232,11 +232,11 @@ def test_a_check_that_raises_hands_the_run_to_the_python_loop(monkeypatch, dampe
 
 
 def test_without_scipys_tables_the_rhs_is_c_and_the_loop_python(monkeypatch, tmp_path):
-    from nhstudy.numeric import native
+    from nhstudy.numeric import rk_loop
 
     def changed():
         raise RuntimeError("scipy's DOP853 tables are not of the shape the C step loop was written for")
-    monkeypatch.setattr(native, "_tableaus", changed)
+    monkeypatch.setattr(rk_loop, "_tableaus", changed)
     p = _problem(tmp_path, FALL)
     assert p._native is not None and p._native.steps is None
     r = integrate(p, spec(t_end=1.0), np.array([1.0, 0.0]))
