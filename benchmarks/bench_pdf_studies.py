@@ -6,9 +6,12 @@
 For each study, each run a fresh process (``nhstudy run STUDY --format json,html,pdf``), in one
 session and one cache of its own:
 
+0. the peer of 1: the same cold run with ``NHSTUDY_PREDRAW=0``, the PDF's formulas drawn only when
+   it is typeset (not meanwhile, by nhstudy.report.predraw), in a cache of its own;
 1. cold: nothing cached. The PDF's seconds (``provenance.timings.report_pdf``) against the
-   computation's, every other stage of the same run (load, derive, compile, figures, simulate,
-   solutions, formulations, symmetries, equilibria, sweeps, claims; not the HTML): target ≤ 0.5×;
+   computation's, every other stage of the same run (startup, load, derive, compile, equations,
+   figures, simulate, solutions, formulations, symmetries, equilibria, sweeps, claims; not the
+   HTML): target ≤ 0.5×;
 2. cached: the same command again, every stage from the stage cache (``NHSTUDY_REPLAY=0``: no
    whole-run replay, which would not typeset anything), the PDF reused from the cache
    (``provenance.reused.report_pdf``; the run fails the benchmark if it was not): target ≤ 3 s;
@@ -58,24 +61,29 @@ def run(study: str, out: Path, cache: Path, **env) -> dict:
 def bench(study: str, work: Path) -> dict:
     cache = work / f"cache-{study}"
     out = work / study          # the same command each time: the PDF shows it (and so its key has it)
+    # the peer first: the same cold run with the formulas drawn only when the PDF is typeset
+    alone = run(study, out, work / f"cache-{study}-alone", NHSTUDY_PREDRAW="0")
     cold = run(study, out, cache)
     cached = run(study, out, cache, NHSTUDY_REPLAY="0")
     if not cached["pdf_reused"]:
         sys.exit(f"{study}: the cached run did not reuse the PDF (provenance.reused.report_pdf)")
     drop_stored_pdfs(cache)
     typeset = run(study, out, cache, NHSTUDY_REPLAY="0")
-    return {"cold": cold, "cached": cached, "typeset": typeset}
+    return {"cold": cold, "cached": cached, "typeset": typeset, "alone": alone}
 
 
 def table(rows: dict) -> str:
-    lines = ["| study | cold: computation [s] | cold: PDF [s] | PDF / computation | ≤ 0.5× | "
+    lines = ["| study | cold: computation [s] | cold: PDF [s] | PDF / computation | ≤ 0.5× | cold run [s] | "
+             "without predrawing: PDF / computation | run [s] | "
              "cached run: PDF [s] (reused) | ≤ 3 s | cached stages, PDF typeset again [s] | PDF size [MB] |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for study, r in rows.items():
-        cold, cached, typeset = r["cold"], r["cached"], r["typeset"]
+        cold, cached, typeset, alone = r["cold"], r["cached"], r["typeset"], r["alone"]
         ratio = cold["pdf"] / cold["computation"]
         lines.append(f"| {study} | {cold['computation']:.2f} | {cold['pdf']:.2f} | {ratio:.2f} | "
-                     f"{'met' if ratio <= COLD_TARGET else 'not met'} | {cached['pdf']:.2f} | "
+                     f"{'met' if ratio <= COLD_TARGET else 'not met'} | {cold['wall']:.1f} | "
+                     f"{alone['pdf'] / alone['computation']:.2f} ({alone['pdf']:.2f} / {alone['computation']:.2f}) | "
+                     f"{alone['wall']:.1f} | {cached['pdf']:.2f} | "
                      f"{'met' if cached['pdf'] <= CACHED_TARGET_S else 'not met'} | {typeset['pdf']:.2f} | "
                      f"{cold['pdf_bytes'] / 1e6:.2f} |")
     return "\n".join(lines)
@@ -99,7 +107,9 @@ def main():
         "other stage of the same run except the HTML (target ≤ 0.5×). Cached run: every stage from the stage "
         "cache (`NHSTUDY_REPLAY=0`) and the PDF reused (`provenance.reused.report_pdf`, checked; target ≤ 3 s). "
         "Last column but one: the same with the stored PDF removed, WeasyPrint typesetting it again from cached "
-        "formulas (no target).", "",
+        "formulas (no target). The peer of the cold run, just before it: the same cold run with `NHSTUDY_PREDRAW=0` "
+        "(the formulas drawn only when the PDF is typeset, not while the run computes); \"run\" is each whole "
+        "command's wall time.", "",
         table(rows), "",
         f"({platform.machine()}, {os.cpu_count()} cores shared with other work, Python {platform.python_version()}; "
         "the stage timings are wall seconds of each run.)"]) + "\n"
