@@ -8,9 +8,12 @@ each claim once decided) into the disk cache of drawings (nhstudy.report.pdf._dr
 PDF finds them there. The PDF is the same either way (a drawing depends on the formula and the code
 only); whatever the process has not reached when the PDF is typeset is drawn then, as before.
 
-It runs only where it can help: at least two cores, the disk cache on, ziamath installed and fork
-available; never for a run without a PDF, nor with ``NHSTUDY_PREDRAW=0`` (how the benchmark measures
-the run without it). It is stopped before the PDF is typeset and whenever the
+It runs only where it can help: a core to spare (at least two, and the load average of the last minute
+at most the cores less 1.5: on a machine already busy the process would take the computation's CPU
+and gain nothing — measured on 2 busy cores, the disc's run took 53 s with it against 44 s without),
+the disk cache on, ziamath installed and fork available; never for a run without a PDF, nor with
+``NHSTUDY_PREDRAW=0`` (how the benchmark measures the run without it). Whether it runs changes
+only how long the PDF takes, never what it shows. It is stopped before the PDF is typeset and whenever the
 run ends; it also ends on its own once the run that started it is gone.
 """
 from __future__ import annotations
@@ -20,7 +23,7 @@ import queue as _queue
 import signal
 from pathlib import Path
 
-__all__ = ["Predrawer", "start_predrawing", "draw_record"]
+__all__ = ["Predrawer", "start_predrawing", "draw_record", "core_to_spare"]
 
 
 class Predrawer:
@@ -61,7 +64,7 @@ class Predrawer:
 def start_predrawing(out_dir: Path) -> Predrawer | None:
     """A :class:`Predrawer`, or None where it cannot help (one core, no disk cache, no ziamath,
     no fork)."""
-    if (os.cpu_count() or 1) < 2 or os.environ.get("NHSTUDY_PREDRAW", "").strip() in ("0", "false", "no", "off"):
+    if os.environ.get("NHSTUDY_PREDRAW", "").strip() in ("0", "false", "no", "off") or not core_to_spare():
         return None
     from ..cache import enabled as cache_enabled
     from .pdf import _ziamath
@@ -73,6 +76,16 @@ def start_predrawing(out_dir: Path) -> Predrawer | None:
         return Predrawer(out_dir, ctx)
     except (ValueError, OSError):       # no fork on this platform, or no process to be had
         return None
+
+
+def core_to_spare() -> bool:
+    """At least two cores, and the last minute's load average at most the cores less 1.5."""
+    cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (OSError, AttributeError):       # no load average on this platform: assume busy
+        return False
+    return cores >= 2 and load <= cores - 1.5
 
 
 def _serve(queue, out_dir: Path, parent: int) -> None:

@@ -27,6 +27,8 @@ def cache(tmp_path, monkeypatch):
     monkeypatch.setenv("NHSTUDY_CACHE", str(tmp_path / "cache"))
     monkeypatch.delenv("NHSTUDY_NO_CACHE", raising=False)
     monkeypatch.delenv("NHSTUDY_PREDRAW", raising=False)
+    import nhstudy.report.predraw as D
+    monkeypatch.setattr(D, "core_to_spare", lambda: True)     # whatever else the machine runs now
     import nhstudy.report.pdf as P
     P._svg.cache_clear()
     yield tmp_path / "cache"
@@ -87,7 +89,11 @@ def test_the_process_draws_what_it_is_handed_and_ends_when_stopped(tmp_path, cac
 
 
 def test_no_process_without_the_cache_or_when_switched_off(tmp_path, cache, monkeypatch):
+    import nhstudy.report.predraw as D
     from nhstudy.report.predraw import start_predrawing
+    monkeypatch.setattr(D, "core_to_spare", lambda: False)    # a busy machine
+    assert start_predrawing(tmp_path) is None
+    monkeypatch.setattr(D, "core_to_spare", lambda: True)
     monkeypatch.setenv("NHSTUDY_PREDRAW", "0")
     assert start_predrawing(tmp_path) is None
     monkeypatch.delenv("NHSTUDY_PREDRAW")
@@ -106,3 +112,11 @@ def test_claims_hand_over_each_record_as_it_is_decided(monkeypatch):
     records = C.check_claims(parsed, None, on_record=seen.append)
     assert [r["name"] for r in seen] == ["c0", "c1", "c2"] and seen == records
     assert [r["detail"] for r in records] == ["after 0 handed", "after 1 handed", "after 2 handed"]
+
+
+def test_a_core_to_spare_is_two_cores_and_a_load_below_the_cores_less_one_and_a_half(monkeypatch):
+    import nhstudy.report.predraw as D
+    for cores, load, spare in ((2, 0.4, True), (2, 0.6, False), (1, 0.0, False), (8, 6.4, True), (8, 6.6, False)):
+        monkeypatch.setattr(D.os, "cpu_count", lambda: cores)
+        monkeypatch.setattr(D.os, "getloadavg", lambda: (load, 0.0, 0.0))
+        assert D.core_to_spare() is spare, (cores, load)
