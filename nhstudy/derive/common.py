@@ -10,7 +10,7 @@ from ..input.budget import fast_ops, working_on  # noqa: F401 (fast_ops: the der
 from ..input.calculus import (Calculus, _nodes_exceed, elimination_subs, parameter_subs,  # noqa: F401
                              time_derivative)
 
-__all__ = ["Reduced", "reduce_model", "tidy", "time_derivative", "elimination_subs", "parameter_subs", "Calculus",
+__all__ = ["Reduced", "reduce_model", "tidy", "once", "time_derivative", "elimination_subs", "parameter_subs", "Calculus",
            "bracket_applicability"]
 
 
@@ -62,6 +62,18 @@ def _expansion_small(expr, ops) -> bool:
         return True
 
 
+def once(function):
+    """``function`` of one hashable argument, computed once per distinct argument (equal entries of a
+    matrix, such as the two halves of a symmetric mass matrix, are tidied once)."""
+    memo = {}
+
+    def cached(arg):
+        if arg not in memo:
+            memo[arg] = function(arg)
+        return memo[arg]
+    return cached
+
+
 def tidy(expr, limit: int = 400):
     """A readable, exactly equal form, cheaply: the smallest of the expression itself, its expansion
     with sin^2 = 1 - cos^2 applied, and (for rational functions) the cancelled form of that.
@@ -70,7 +82,7 @@ def tidy(expr, limit: int = 400):
     used; expressions above ``limit`` operations are returned as they are."""
     expr = sp.sympify(expr)
     if isinstance(expr, sp.MatrixBase):
-        return expr.applyfunc(lambda e: tidy(e, limit))
+        return expr.applyfunc(once(lambda e: tidy(e, limit)))
     if expr.is_Atom:
         return expr
     if _nodes_exceed(expr, 2 * limit) or fast_ops(expr) > limit:
@@ -78,28 +90,33 @@ def tidy(expr, limit: int = 400):
     ops = _size(expr)
     if ops == 0 or ops > limit:
         return expr
-    candidates = [expr]
+    sized = [(ops, expr)]          # (count_ops, candidate): each candidate's size counted once
+
+    def add(candidate):
+        sized.append((_size(candidate), candidate))
     try:
         if ops <= CANCEL_LIMIT and any(p.exp.is_negative for p in expr.atoms(sp.Pow)):
             # rational: cancel, reduce sin^2 (or cos^2) in the expanded numerator and denominator,
             # cancel again so that factors equal only through sin^2 + cos^2 = 1 go away
             first = sp.cancel(expr)
-            candidates.append(first)
+            add(first)
             for f, g in ((sp.sin, sp.cos), (sp.cos, sp.sin)):
                 if first.has(f):
-                    candidates.append(sp.cancel(_reduce_trig_squares(first, f, g)))
+                    add(sp.cancel(_reduce_trig_squares(first, f, g)))
         elif _expansion_small(expr, ops):
             expanded = sp.expand(expr)
-            candidates.append(expanded)
+            add(expanded)
             for f, g in ((sp.sin, sp.cos), (sp.cos, sp.sin)):
                 if expanded.has(f):
-                    candidates.append(sp.expand(_reduce_trig_squares(expanded, f, g)))
+                    reduced = _reduce_trig_squares(expanded, f, g)
+                    if reduced is not expanded:   # no f**2 in it: expanding it again gives `expanded`
+                        add(sp.expand(reduced))
     except (RecursionError, NotImplementedError, sp.PolynomialError):  # pragma: no cover
         pass
-    best = min(candidates, key=_size)
+    size, best = min(sized, key=lambda c: c[0])     # the first of the smallest, the input on a tie
     if best is not expr:
         factored = sp.factor_terms(best)
-        if _size(factored) <= _size(best):
+        if _size(factored) <= size:
             best = factored
     return best
 

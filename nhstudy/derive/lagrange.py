@@ -5,7 +5,7 @@ import sympy as sp
 
 from ..input.expr import TIME
 from ..input.budget import working_on
-from .common import Calculus, _affordable, reduce_model, tidy
+from .common import Calculus, _affordable, once, reduce_model, tidy
 from .equations import Equations
 from .kane import inertia_terms
 
@@ -62,7 +62,8 @@ def calculate_lagrange_dalembert(model) -> Equations:
     Ls = calc.to(L)
     with working_on("differentiating the Lagrangian for the mass matrix"):
         p = [calc.diff(Ls, ui) for ui in u]
-        M = sp.Matrix([[tidy(calc.back(calc.diff(pi, uj))) for uj in u] for pi in p])
+        entry = once(lambda e: tidy(calc.back(e)))      # M is symmetric: each pair converted and tidied once
+        M = sp.Matrix([[entry(calc.diff(pi, uj)) for uj in u] for pi in p])
     f = []
     expand = calc.expand if _affordable(L, len(q) + 1) else (lambda e: e)
     for i, qi in enumerate(q):
@@ -74,6 +75,6 @@ def calculate_lagrange_dalembert(model) -> Equations:
     if red.elements:
         with working_on("the inertia terms of the bodies"):
             Mb, fb = inertia_terms(red.elements, q, u)
-            M = (M + Mb).applyfunc(tidy)
+            M = (M + Mb).applyfunc(once(tidy))      # symmetric: each pair tidied once
             f = (f + fb).applyfunc(tidy)
     return equations_from_reduced(red, "lagrange_dalembert", M, f)
