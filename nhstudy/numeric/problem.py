@@ -178,7 +178,7 @@ class NumericProblem:
         K, r = self._saddle_exprs()
         # one native call gives q', K, r and the power of the forces Q.u (the driver's energy-work
         # integral needs it at every evaluation; its own call cost 7 us against 4 us for rhs)
-        core = [self._numeric(e) for e in list(eq.qdot) + _flat(K) + list(r) + [eq.power()]]
+        core = self._numeric_many(list(eq.qdot) + _flat(K) + list(r) + [eq.power()])
         self._power_at = n + (n + m) ** 2 + n + m
         self._lazy = {}
         self._k = n + m
@@ -297,19 +297,31 @@ class NumericProblem:
         self.equations = equations
         return self
 
-    def _numeric(self, expr, allowed=()):
-        """Parameters replaced by their values; refuses any other free symbol."""
-        e = sp.sympify(expr).xreplace(self._values)
-        extra = e.free_symbols - set(self._args) - set(allowed)
-        if extra:
-            names = ", ".join(sorted(s.name for s in extra))
-            raise ValueError(f"the expression {expr} has symbols that are neither state, time nor a "
-                             f"parameter with a value: {names}")
-        return e
+    def _numeric_many(self, exprs, allowed=()):
+        """The expressions with the parameters replaced by their values; refuses any other free
+        symbol. With symengine the values are substituted there (the
+        compiled code is made from symengine expressions anyway): sympy's xreplace rebuilt every
+        product with a number in it, 7 of the 9 s of compiling the 20-link pendulum."""
+        known = {s.name for s in self._args} | {s.name for s in allowed}
+        out = None
+        if se is not None:
+            try:
+                values = {se.sympify(k): se.sympify(v) for k, v in self._values.items()}
+                out = [se.sympify(e).xreplace(values) for e in exprs]
+            except (RuntimeError, TypeError, ValueError, NotImplementedError):  # an object symengine cannot take
+                out = None
+        if out is None:
+            out = [sp.sympify(e).xreplace(self._values) for e in exprs]
+        for expr, e in zip(exprs, out):
+            extra = {s.name for s in e.free_symbols} - known
+            if extra:
+                raise ValueError(f"the expression {expr} has symbols that are neither state, time nor a "
+                                 f"parameter with a value: {', '.join(sorted(extra))}")
+        return out
 
     def _compile(self, exprs, extra_args=()):
         args = self._args + tuple(extra_args)
-        return compile_vector(args, [self._numeric(e, extra_args) for e in exprs], self.backend)
+        return compile_vector(args, self._numeric_many(exprs, extra_args), self.backend)
 
     def _get(self, key, build):
         f = self._lazy.get(key)
@@ -518,7 +530,7 @@ class NumericProblem:
         k = n + m
         z = [sym(f"__z{i}") for i in range(k)]
         K, r = self._saddle_exprs()
-        core = [self._numeric(e) for e in list(eq.qdot) + _flat(K) + list(r)]
+        core = self._numeric_many(list(eq.qdot) + _flat(K) + list(r))
         state = list(eq.q) + list(eq.u)
         if se is not None:
             core, zs, xs = to_symengine(core), to_symengine(z), to_symengine(state)
