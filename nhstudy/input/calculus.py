@@ -35,12 +35,15 @@ def time_derivative(expr, q, u, ddq=None, t=TIME):
             for ui, ai in zip(u, ddq):
                 d += calc.diff(e, ui) * calc.to(ai)
         return calc.back(d)
-    d = sp.diff(expr, t)
+    present = expr.free_symbols       # a derivative by a symbol not in expr is 0: not taken (each walks expr)
+    d = sp.diff(expr, t) if t in present else sp.Integer(0)
     for qi, ui in zip(q, u):
-        d += sp.diff(expr, qi) * ui
+        if qi in present:
+            d += sp.diff(expr, qi) * ui
     if ddq is not None:
         for ui, ai in zip(u, ddq):
-            d += sp.diff(expr, ui) * ai
+            if ui in present:
+                d += sp.diff(expr, ui) * ai
     return d
 
 
@@ -61,6 +64,24 @@ def parameter_subs(model, parameters=None) -> dict:
     return {sym(k): sp.Float(v) for k, v in values.items()}
 
 
+try:  # pragma: no cover - depends on the installation
+    import symengine as _se
+except ImportError:  # pragma: no cover
+    _se = None
+
+if _se is not None:
+    class _Named(_se.Symbol):
+        """A symengine symbol that converts back to the sympy symbol it was made from, assumptions
+        and all: results need no renaming pass (which rebuilt every converted expression again)."""
+
+        def __init__(self, name, original):
+            super().__init__(name)
+            self._original = original
+
+        def _sympy_(self):
+            return self._original
+
+
 class Calculus:
     """Differentiation and expansion in symengine (C++), results handed back as sympy expressions
     with the original (real) symbols. sympy's ``diff`` of an expanded n-link Lagrangian took ~25 s at
@@ -68,20 +89,24 @@ class Calculus:
 
     def __init__(self, symbols):
         self._names = {s.name: s for s in symbols}
-        try:
-            import symengine as se
-        except ImportError:  # pragma: no cover
-            se = None
-        self.se = se
+        self.se = _se
+        # plain symengine symbol -> one that converts back to the real sympy symbol of its name
+        self._named = {_se.Symbol(k): _Named(k, s) for k, s in self._names.items()} if _se is not None else {}
 
     def to(self, expr):
-        return self.se.sympify(expr) if self.se is not None else sp.sympify(expr)
+        if self.se is None:  # pragma: no cover
+            return sp.sympify(expr)
+        e = self.se.sympify(expr)
+        return e.xreplace(self._named) if self._named else e
 
     def back(self, expr):
         """A symengine result as sympy, every symbol the real one of its name (nhstudy's names are all
-        real symbols, ``sym``; symengine hands back plain ones)."""
+        real symbols, ``sym``; symengine hands back plain ones, renamed here, unless they came from
+        ``to``)."""
         if self.se is None:  # pragma: no cover
             return expr
+        if all(isinstance(s, _Named) for s in getattr(expr, "free_symbols", ())):
+            return sp.sympify(expr)
         e = sp.sympify(expr)
         rename = {}
         for s in e.free_symbols:

@@ -85,8 +85,9 @@ def check_kinetic(P, data, T, coords):
         return
     quadratic = False
     for i, v in enumerate(used):
+        dv = sp.diff(T, v)            # once per velocity (each diff walks all of T)
         for w in used[i:]:
-            h = sp.diff(T, v, w)
+            h = sp.diff(dv, w)
             left = sorted(s.name for s in h.free_symbols if is_velocity(s))
             if left:
                 P.add("kinetic", f"must be quadratic in the velocities (a quadratic form plus terms linear in "
@@ -109,8 +110,8 @@ def check_mass_rows(P, data, T, coords, holo, nonholo, values):
         if c in eliminated:
             continue
         v = vel(c)
-        row = [sp.diff(T, v, vel(d)).xreplace(subs) for d in coords]
-        if any(r != 0 for r in row):
+        dv = sp.diff(T, v)            # once per velocity, and the row only as far as its first nonzero
+        if any(sp.diff(dv, vel(d)).xreplace(subs) != 0 for d in coords):
             continue
         if any(T.has(ev) and sol.has(sym(c)) for ev, sol in zip(elim_vels, eliminated.values())):
             continue
