@@ -62,6 +62,108 @@ def _expansion_small(expr, ops) -> bool:
         return True
 
 
+def _monomial_sum(expr) -> bool:
+    """Whether ``expr`` is a sum of monomials: each term a rational number times powers (positive
+    integer exponents) of symbols and of sin/cos of a symbol, as the expanded entries of a mass matrix
+    are. For these ``_factor_terms`` gives sympy's factor_terms without its Factors objects."""
+    if not expr.is_Add:
+        return False
+    for term in expr.args:
+        for factor in sp.Mul.make_args(term):
+            if factor.is_Rational:
+                continue
+            base = factor
+            if factor.is_Pow:
+                if not (factor.exp.is_Integer and factor.exp > 0):
+                    return False
+                base = factor.base
+            if not (base.is_Symbol or (isinstance(base, (sp.sin, sp.cos)) and base.args[0].is_Symbol)):
+                return False
+    return True
+
+
+def _polynomial(expr) -> bool:
+    """Whether ``expr`` is a polynomial with rational coefficients in symbols and in sin/cos of a
+    symbol (sums, products, positive integer powers; no floats): multiplied out, it is the same sum of
+    monomials whoever expands it, and sympy's Add and Mul put it in the one canonical order."""
+    stack = [expr]
+    while stack:
+        e = stack.pop()
+        if e.is_Symbol or e.is_Rational:
+            continue
+        if e.is_Add or e.is_Mul:
+            stack.extend(e.args)
+        elif e.is_Pow and e.exp.is_Integer and e.exp > 0:
+            stack.append(e.base)
+        elif not (isinstance(e, (sp.sin, sp.cos)) and e.args[0].is_Symbol):
+            return False
+    return True
+
+
+def _expand(expr):
+    """``sp.expand(expr)``; a polynomial (``_polynomial``) is multiplied out by symengine and converted
+    back, the same expression in less than half the time (tests/derive/test_derive_speed.py)."""
+    if not _polynomial(expr):
+        return sp.expand(expr)
+    symbols = expr.free_symbols
+    if len({s.name for s in symbols}) != len(symbols):   # pragma: no cover - two symbols of one name
+        return sp.expand(expr)
+    calc = Calculus(symbols)
+    if calc.se is None:  # pragma: no cover
+        return sp.expand(expr)
+    return calc.back(calc.expand(calc.to(expr)))
+
+
+def _factor_terms(expr):
+    """``sp.factor_terms(expr)``, exactly, for a sum of monomials (``_monomial_sum``); any other
+    expression goes to sympy. sympy's gcd_terms builds a Factors object per term and per quotient, and
+    each compares its dict with 1 by sympifying it into a sorted Dict: half of tidying the 20-link
+    pendulum's mass matrix. The same steps here on plain dicts: the content (a positive rational)
+    and a common sign out first (factor_terms), then the gcd of the terms (the gcd of the
+    coefficients, the least power of each common base) divided out (gcd_terms with isprimitive,
+    clear and fraction False, factor_terms' flags), the results put together by sympy's own
+    _keep_coeff as there. tests/derive/test_derive_speed.py compares it with sympy's on random sums."""
+    from sympy.core.mul import _keep_coeff
+    if not _monomial_sum(expr):
+        return sp.factor_terms(expr)
+    cont, p = expr.as_content_primitive(radical=False, clear=False)
+    if not p.is_Add or not _monomial_sum(p):       # pragma: no cover - content of a sum of monomials
+        return sp.factor_terms(expr)
+    terms = list(p.args)          # factor_terms' do() leaves each monomial as it is
+    if not any(t.as_coeff_Mul()[0].extract_multiplicatively(-1) is None for t in terms):
+        cont, terms = -cont, [-t for t in terms]
+    parsed = []
+    for t in terms:
+        coeff, factors = t.as_coeff_mul()
+        powers = {}
+        for f in factors:
+            base, e = (f.base, int(f.exp)) if f.is_Pow else (f, 1)
+            powers[base] = powers.get(base, 0) + e
+        parsed.append((coeff, powers))
+    g_coeff = parsed[0][0]
+    g_powers = dict(parsed[0][1])
+    for coeff, powers in parsed[1:]:
+        g_coeff = g_coeff.gcd(coeff)
+        g_powers = {b: min(e, powers[b]) for b, e in g_powers.items() if b in powers}
+    inverse = 1 / g_coeff
+    numers = []
+    for coeff, powers in parsed:
+        rest = [b ** (e - g_powers.get(b, 0)) if e - g_powers.get(b, 0) != 1 else b
+                for b, e in powers.items() if e - g_powers.get(b, 0)]
+        numers.append((coeff * inverse) * sp.Mul(*rest))
+    g = g_coeff * sp.Mul(*[b ** e if e != 1 else b for b, e in g_powers.items()])
+    numer = sp.Add(*numers)
+    coeff, factors = g.as_coeff_Mul()
+    c, _coeff = coeff.as_coeff_Mul()
+    if not c.is_Integer and numer.is_Add:
+        n, d = c.as_numer_denom()
+        _numer = numer / d
+        if any(a.as_coeff_Mul()[0].is_Integer for a in _numer.args):
+            numer = _numer
+            coeff = n * _coeff
+    return _keep_coeff(cont, _keep_coeff(coeff, factors * numer, clear=False), clear=False, sign=True)
+
+
 def once(function):
     """``function`` of one hashable argument, computed once per distinct argument (equal entries of a
     matrix, such as the two halves of a symmetric mass matrix, are tidied once)."""
@@ -104,18 +206,18 @@ def tidy(expr, limit: int = 400):
                 if first.has(f):
                     add(sp.cancel(_reduce_trig_squares(first, f, g)))
         elif _expansion_small(expr, ops):
-            expanded = sp.expand(expr)
+            expanded = _expand(expr)
             add(expanded)
             for f, g in ((sp.sin, sp.cos), (sp.cos, sp.sin)):
                 if expanded.has(f):
                     reduced = _reduce_trig_squares(expanded, f, g)
                     if reduced is not expanded:   # no f**2 in it: expanding it again gives `expanded`
-                        add(sp.expand(reduced))
+                        add(_expand(reduced))
     except (RecursionError, NotImplementedError, sp.PolynomialError):  # pragma: no cover
         pass
     size, best = min(sized, key=lambda c: c[0])     # the first of the smallest, the input on a tie
     if best is not expr:
-        factored = sp.factor_terms(best)
+        factored = _factor_terms(best)
         if _size(factored) <= size:
             best = factored
     return best

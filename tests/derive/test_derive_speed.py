@@ -96,3 +96,54 @@ def test_hamiltonian_is_skipped_above_the_symbolic_inverse_limit(tmp_path):
     assert d.status["lagrange_dalembert"] == "ok"
     assert d.status["hamiltonian"].startswith("not_applicable: skipped: the symbolic Legendre transform")
     assert "7x7" in d.status["hamiltonian"]
+
+
+def _random_sums(seed, count):
+    """Seeded sums of monomials (and products of such sums) in symbols and sin/cos of symbols, with
+    integer and rational coefficients of both signs and a common factor in some."""
+    import random
+    rng = random.Random(seed)
+    syms = [S(n) for n in ("a", "b", "x", "th1", "th2", "dot(x)")]
+    atoms = syms + [sp.sin(syms[3]), sp.cos(syms[3]), sp.sin(syms[4]), sp.cos(syms[4])]
+    coeffs = [1, -1, 2, -2, 3, -4, 6, sp.Rational(1, 2), sp.Rational(-1, 2), sp.Rational(3, 4), sp.Rational(-2, 3)]
+
+    def monomial(k):
+        return sp.Mul(*[rng.choice(atoms) ** rng.randint(1, 3) for _ in range(rng.randint(0, k))])
+    for _ in range(count):
+        common = rng.choice([1, 2, -1, sp.Rational(1, 2), sp.Rational(-3, 2)]) * monomial(2)
+        inner = sp.Add(*[rng.choice(coeffs) * monomial(3) for _ in range(rng.randint(2, 5))])
+        other = sp.Add(*[rng.choice(coeffs) * monomial(1) for _ in range(rng.randint(1, 3))])
+        yield common * inner * other
+
+
+def test_fast_expand_and_factor_terms_are_sympys_exactly():
+    # tidy's own routes for polynomials (symengine's expand converted back; factor_terms on plain dicts)
+    # must give sympy's expand and factor_terms node for node: the derivation record depends on them
+    from nhstudy.derive.common import _expand, _factor_terms, _monomial_sum, _polynomial
+    checked = 0
+    for e in _random_sums(0, 150):
+        assert _polynomial(e)
+        expanded = _expand(e)
+        assert sp.srepr(expanded) == sp.srepr(sp.expand(e)), e
+        if _monomial_sum(expanded):
+            checked += 1
+            assert sp.srepr(_factor_terms(expanded)) == sp.srepr(sp.factor_terms(expanded)), expanded
+    assert checked > 100
+    # outside their class both are sympy's own
+    th = S("th1")
+    for e in (sp.Float(0.5) * th + th**2, sp.sqrt(th) * (th + 1), sp.exp(th) * (th + 2) - 2 * sp.exp(th)):
+        assert not _monomial_sum(sp.expand(e)) or not _polynomial(e)
+        assert _expand(e) == sp.expand(e) and _factor_terms(sp.expand(e)) == sp.factor_terms(sp.expand(e))
+
+
+def test_fast_factor_terms_on_the_nlink_mass_matrix(tmp_path):
+    # the entries of an expanded mass matrix: l1*l2*(m2*sin(th1)*sin(th2) + ... ) as sympy writes it
+    from nhstudy.derive.common import _factor_terms
+    eq = derive(load_system(nlink.write_system(4, tmp_path)), ["lagrange_dalembert"]).primary
+    for e in eq.mass_matrix:
+        expanded = sp.expand(e)
+        assert sp.srepr(_factor_terms(expanded)) == sp.srepr(sp.factor_terms(expanded))
+    l1, l2, th1, th2 = S("l1"), S("l2"), S("th1"), S("th2")
+    m = [S(f"m{i}") for i in range(5)]
+    want = l1 * l2 * sum((mk * (sp.sin(th1) * sp.sin(th2) + sp.cos(th1) * sp.cos(th2)) for mk in m[2:]), 0)
+    assert sp.expand(eq.mass_matrix[1, 2] - want) == 0 and eq.mass_matrix[1, 2] == eq.mass_matrix[2, 1]
