@@ -299,12 +299,13 @@ class NumericProblem:
 
     def _numeric_many(self, exprs, allowed=()):
         """The expressions with the parameters replaced by their values; refuses any other free
-        symbol. With symengine the values are substituted there (the
-        compiled code is made from symengine expressions anyway): sympy's xreplace rebuilt every
+        symbol. For the backends that compile through symengine (llvm, lambda, c) the values are
+        substituted there, in the expressions they compile anyway: sympy's xreplace rebuilt every
         product with a number in it, 7 of the 9 s of compiling the 20-link pendulum."""
+        from .backend import default_backend, vector_backend      # read at call time, as _wants_native does
         known = {s.name for s in self._args} | {s.name for s in allowed}
         out = None
-        if se is not None:
+        if se is not None and vector_backend(self.backend or default_backend()) in ("llvm", "lambda"):
             try:
                 values = {se.sympify(k): se.sympify(v) for k, v in self._values.items()}
                 out = [se.sympify(e).xreplace(values) for e in exprs]
