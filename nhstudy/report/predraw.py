@@ -9,7 +9,7 @@ PDF finds them there. The PDF is the same either way (a drawing depends on the f
 only); whatever the process has not reached when the PDF is typeset is drawn then, as before.
 
 It runs only where it can help: a core to spare (at least two, and the load average of the last minute
-at most the cores less 1.5: on a machine already busy the process would take the computation's CPU
+below the cores less a half: on a machine already busy the process would take the computation's CPU
 and gain nothing — measured on 2 busy cores, the disc's run took 53 s with it against 44 s without),
 the disk cache on, ziamath installed and fork available; never for a run without a PDF, nor with
 ``NHSTUDY_PREDRAW=0`` (how the benchmark measures the run without it). Whether it runs changes
@@ -79,13 +79,14 @@ def start_predrawing(out_dir: Path) -> Predrawer | None:
 
 
 def core_to_spare() -> bool:
-    """At least two cores, and the last minute's load average at most the cores less 1.5."""
+    """At least two cores, and the last minute's load average below the cores less a half (a run just
+    before this one counts about 1)."""
     cores = os.cpu_count() or 1
     try:
         load = os.getloadavg()[0]
     except (OSError, AttributeError):       # no load average on this platform: assume busy
         return False
-    return cores >= 2 and load <= cores - 1.5
+    return cores >= 2 and load < cores - 0.5
 
 
 def _serve(queue, out_dir: Path, parent: int) -> None:

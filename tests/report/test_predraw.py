@@ -114,9 +114,9 @@ def test_claims_hand_over_each_record_as_it_is_decided(monkeypatch):
     assert [r["detail"] for r in records] == ["after 0 handed", "after 1 handed", "after 2 handed"]
 
 
-def test_a_core_to_spare_is_two_cores_and_a_load_below_the_cores_less_one_and_a_half(monkeypatch):
+def test_a_core_to_spare_is_two_cores_and_a_load_below_the_cores_less_a_half(monkeypatch):
     import nhstudy.report.predraw as D
-    for cores, load, spare in ((2, 0.4, True), (2, 0.6, False), (1, 0.0, False), (8, 6.4, True), (8, 6.6, False)):
+    for cores, load, spare in ((2, 1.4, True), (2, 1.5, False), (1, 0.0, False), (8, 7.4, True), (8, 7.6, False)):
         monkeypatch.setattr(D.os, "cpu_count", lambda: cores)
         monkeypatch.setattr(D.os, "getloadavg", lambda: (load, 0.0, 0.0))
         assert D.core_to_spare() is spare, (cores, load)
