@@ -454,10 +454,10 @@ def _run(ctx, study, staging, progress, timings, formats, base, started, command
         results = _results_record(ctx, study, timings, started, command, passed, checks, forms, sims, sols,
                                   symmetries, records, section_errors, equations)
         exit_code = _exit_code(results, passed, not_run, base, baseline_path, progress)
+        files = _write_outputs(ctx, results, staging, formats, progress, before_pdf=predraw)
     finally:
         if predraw is not None:
-            predraw.stop()               # before the PDF is typeset: what it drew is in the cache
-    files = _write_outputs(ctx, results, staging, formats, progress)
+            predraw.stop()
     return RunOutcome(exit_code, staging, results, files)
 
 
@@ -712,8 +712,10 @@ def _exit_code(results, passed, not_run, base, baseline_path, progress) -> int:
     return exit_code
 
 
-def _write_outputs(ctx, results, staging, formats, progress) -> list:
-    """The reports asked for and results.json written into ``staging``: their file names."""
+def _write_outputs(ctx, results, staging, formats, progress, before_pdf=None) -> list:
+    """The reports asked for and results.json written into ``staging``: their file names.
+    ``before_pdf`` (a nhstudy.report.predraw.Predrawer) is stopped just before the PDF is typeset:
+    it draws on while the HTML is written."""
     reused = ctx.stages.summary()
     if reused:
         progress.log(reused)
@@ -724,6 +726,8 @@ def _write_outputs(ctx, results, staging, formats, progress) -> list:
     for fmt in ("html", "pdf"):
         if fmt in formats:
             from ..report import write_report
+            if fmt == "pdf" and before_pdf is not None:
+                before_pdf.stop()        # what it drew is in the cache of drawings the PDF reads
             progress.log(f"writing report.{fmt}" + (" (WeasyPrint: the longest step for a long report)"
                                                     if fmt == "pdf" else ""))
             t0 = time.perf_counter()
