@@ -49,7 +49,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     n = args.n
     workdir = tempfile.mkdtemp(prefix="nhstudy-bench-")
-    problem, native, _, _, _ = nhstudy_side(n, workdir)      # native: backend c, or None
+    problem, native = nhstudy_side(n, workdir)[:2]      # native: backend c, or None
     k = kane_side(n, True, workdir)
     values = nlink.parameter_values(n)
     p = np.array([values[name] for name in k["names"]])

@@ -2,6 +2,8 @@
 
     python benchmarks/bench_pdf_studies.py [STUDY ...]     (default: a representative set; --all: every
                                                             bundled study; writes PDF_STUDIES.md)
+    python benchmarks/bench_pdf_studies.py --all --cold    (the cold run alone, each study once; prints
+                                                            its table, writes nothing)
 
 For each study, each run a fresh process (``nhstudy run STUDY --format json,html,pdf``), in one
 session and one cache of its own:
@@ -89,6 +91,16 @@ def table(rows: dict) -> str:
     return "\n".join(lines)
 
 
+def cold_table(studies, work: Path) -> None:
+    """One cold run of each study: its computation, its PDF and their ratio (target ≤ 0.5×)."""
+    print("| study | cold: computation [s] | cold: PDF [s] | PDF / computation | ≤ 0.5× |\n|---|---|---|---|---|")
+    for study in studies:
+        r = run(study, work / study, work / f"cache-{study}")
+        ratio = r["pdf"] / r["computation"]
+        print(f"| {study} | {r['computation']:.2f} | {r['pdf']:.2f} | {ratio:.2f} | "
+              f"{'met' if ratio <= COLD_TARGET else 'not met'} |", flush=True)
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("-")]
     if "--all" in sys.argv:
@@ -96,6 +108,9 @@ def main():
     else:
         studies = args or list(DEFAULT)
     work = Path(tempfile.mkdtemp(prefix="nhstudy-pdf-studies-"))
+    if "--cold" in sys.argv:
+        cold_table(studies, work)
+        return
     rows = {}
     for study in studies:
         rows[study] = bench(study, work)
