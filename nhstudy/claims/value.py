@@ -87,7 +87,8 @@ def parse(ck):
 def changes_of(env, name, kind, rng=None, branch=None):
     """(the located stability changes of an equilibrium record, or of an equilibrium sweep's rows, as
     points; the number not located). A sweep's change carries its row's parameter values; its
-    state is the family value (the family expression is what the claim evaluates there)."""
+    state is the family value (the family expression is what the claim evaluates there). A change
+    along a parameter's family has that parameter at the change's family value."""
     sweep = (getattr(env, "sweeps", None) or {}).get(name)
     rec = env.equilibria.get(name) if sweep is None else None
     if rec is None and sweep is None:
@@ -101,7 +102,10 @@ def changes_of(env, name, kind, rng=None, branch=None):
         good = [{"family": c["at"], "state": {}, "status": "ok", "parameters": dict(c.get("values", {})),
                  "family_value": c["at"]} for c in found if c.get("status") == "ok"]
     else:
-        good = [{"family": c["at"], "state": c["state"], "status": "ok"} for c in found if c.get("status") == "ok"]
+        # along a parameter's family the parameter is the family value there, as at the family's points
+        param = (rec.get("family") or {}).get("parameter") if isinstance(rec.get("family"), dict) else None
+        good = [{"family": c["at"], "state": c["state"], "status": "ok",
+                 "parameters": {param: c["at"]} if param else {}} for c in found if c.get("status") == "ok"]
     if branch is not None:
         good = [p for p in good if branch.selects(env, p)]
     return good, len(found) - len(good)
