@@ -140,6 +140,16 @@ def test_stability_chart_and_intervals(sleigh):
     assert "<details" in eq and "All 61 points" in eq
 
 
+def test_the_stability_chart_axis_has_the_familys_unit(tmp_path):
+    from nhstudy.report import write_report
+    from nhstudy.report.example import sleigh_records
+    records = sleigh_records(tmp_path)
+    records["equilibria"]["straight_line"]["family"]["unit"] = "m/s"
+    html = write_report(records, tmp_path, {"html"})["html"].read_text(encoding="utf-8")
+    eq = html[html.index('<section id="equilibria"'):html.index('<section id="claims"')]
+    assert re.search(r">\s*v \(m/s\)\s*</text>", eq), "the axis label of the stability chart"
+
+
 def test_summary_counts_and_findings(sleigh):
     _, _, html = sleigh
     summary = html[html.index('<section id="summary"'):html.index('<section id="system"')]

@@ -58,7 +58,9 @@ def section_equilibria(ctx: Context) -> dict | None:
         supplied = any("stability" in str(f.get("title") or "").lower()
                        for f in ctx.figures.get(("equilibria", name), []))
         if family and not supplied and len([p for p in solved if is_number(p.get("family"))]) >= 2:
-            block["chart"] = ctx.chart(_stability_chart(points, fam_name, rec.get("tolerance")),
+            unit = (family or {}).get("unit")
+            axis = f"{fam_name} ({unit})" if isinstance(unit, str) and unit.strip() else fam_name
+            block["chart"] = ctx.chart(_stability_chart(points, axis, rec.get("tolerance")),
                                        f"Stability along the family {fam_name}")
         block["figures"] = ctx.take_figures("equilibria", name)
         blocks.append(block)
@@ -209,7 +211,8 @@ def _stability_runs(points, branch: str = "") -> list[dict]:
 
 
 def _stability_chart(points, family_name: str, tolerance=None) -> str:
-    """max Re λ against the family parameter (one line per branch) over a strip coloured by stability."""
+    """max Re λ against the family parameter (one line per branch) over a strip coloured by stability;
+    ``family_name`` labels the axis (with the family's unit)."""
     pts = [p for p in points if is_number(p.get("family"))]
     xs_all = [p["family"] for p in pts]
     x0, x1 = min(xs_all), max(xs_all)
