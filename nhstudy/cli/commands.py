@@ -14,7 +14,7 @@ import sys  # noqa: E402
 
 import click  # noqa: E402
 
-from .. import __version__  # noqa: E402
+from .. import LOADED_AT, __version__  # noqa: E402
 from ..core.boundary import (EXIT_FAILED, EXIT_INPUT, EXIT_OK, _received, exit_program, fail_input, handle_sigterm,  # noqa: E402
                        interrupted_status, is_program, report_internal, restore_sigterm, signal_received)
 from ..core.limits import (MAX_STAGE_SECONDS, TOTAL_FACTOR, StageTimeout, set_stage_seconds, set_total_seconds,  # noqa: E402
@@ -78,12 +78,6 @@ class _Guarded(click.Group):
         finally:
             set_stage_seconds(limit)
             restore_sigterm(previous)
-
-
-def _loaded_at() -> float:
-    """When nhstudy began to load (its ``startup`` timing counts from there)."""
-    from .. import LOADED_AT
-    return LOADED_AT
 
 
 def _no_real_closed_form(exc) -> bool:
@@ -313,7 +307,7 @@ def run(study, out_dir, fmt, baseline, summary, quiet, workers, scheduler, total
             from ..pipeline.run import run_study
             outcome = run_study(study, out_dir=out_dir, formats=formats, baseline=baseline, quiet=quiet,
                                 command=command, workers=workers, scheduler=scheduler, replay=False,
-                                loaded_at=_loaded_at())
+                                loaded_at=LOADED_AT)     # when nhstudy began to load: "startup"
     except InputError as exc:
         from .ci import annotate_problems
         annotate_problems(exc.problems, err=summary == "json")

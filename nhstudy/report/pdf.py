@@ -252,12 +252,11 @@ def _lines(latex: str, display: bool = True, limit: float = LINE_WIDTH_PX) -> li
     The lines are grouped from the terms' estimated widths; only a line whose drawing is still wider
     than ``limit`` is grouped again from its terms' drawn widths (drawing every term of a long formula
     and then every line cost 16 of the 20 s of the disc's formulas; every longer prefix, minutes)."""
-    def estimated(src):
-        px = [_estimated_px(p, display) for p in split_top_level(src)]
-        return float("inf") if not all(px) else ESTIMATE_MARGIN * sum(px) + TERM_GAP_PX * src.count(" + ")
+    def estimated(piece):                     # an estimate of 0: the MathML could not be read
+        return ESTIMATE_MARGIN * _estimated_px(piece, display) or float("inf")
 
     drawn = []
-    for src in break_lines(latex, estimated, limit):
+    for src in break_lines(latex, lambda src: _line_width(src, estimated), limit):
         d = _svg(src, display)
         if d is None:
             return None
@@ -273,15 +272,17 @@ def _lines(latex: str, display: bool = True, limit: float = LINE_WIDTH_PX) -> li
 
 def _measured_lines(latex: str, display: bool, limit: float) -> list[tuple[str, tuple]] | None:
     """The lines of ``latex`` grouped by the sum of its terms' drawn widths (each term drawn once)."""
-    def width(src):
-        return sum(_term_width(p, display) for p in split_top_level(src)) + TERM_GAP_PX * src.count(" + ")
-    drawn = [(src, _svg(src, display)) for src in break_lines(latex, width, limit)]
+    def drawn_width(piece):
+        d = _svg(piece, display)
+        return d[1] if d is not None else float("inf")
+    lines = break_lines(latex, lambda src: _line_width(src, drawn_width), limit)
+    drawn = [(src, _svg(src, display)) for src in lines]
     return None if any(d is None for _, d in drawn) else drawn
 
 
-def _term_width(piece: str, display: bool) -> float:
-    d = _svg(piece, display)
-    return d[1] if d is not None else float("inf")
+def _line_width(src: str, term_width) -> float:
+    """The width of a candidate line: its top-level terms' widths (``term_width(term)``) and the gaps."""
+    return sum(term_width(p) for p in split_top_level(src)) + TERM_GAP_PX * src.count(" + ")
 
 
 @lru_cache(maxsize=8192)
@@ -346,6 +347,11 @@ def _draw(item):
 SERIAL_BUDGET_S = 0.3
 
 
+def longest_first(formulas) -> list:
+    """The distinct formulas (latex, display[, width]), the longest (slowest to draw) first, in a fixed order."""
+    return sorted(set(formulas), key=lambda it: (-len(it[0]), it[0], it[1], (tuple(it) + (None,))[2] or 0))
+
+
 def draw_all(formulas, workers: int | None = None) -> dict:
     """{(latex, display[, width]): layout} (see :func:`formula_layout`) for every formula, drawn in parallel
     processes (ziamath is pure Python and takes up to a second for a large formula; each formula is
@@ -354,7 +360,7 @@ def draw_all(formulas, workers: int | None = None) -> dict:
     import os
     import time
     # the longest (slowest) first; an item is (latex, display) or (latex, display, width)
-    items = sorted(set(formulas), key=lambda it: (-len(it[0]), it[0], it[1], (tuple(it) + (None,))[2] or 0))
+    items = longest_first(formulas)
     done = {}
     start = time.perf_counter()
     while items and time.perf_counter() - start < SERIAL_BUDGET_S:

@@ -34,7 +34,6 @@ class Predrawer:
         self._process = ctx.Process(target=_serve, args=(self._queue, Path(out_dir), os.getpid()),
                                     name="nhstudy-predraw", daemon=True)
         self._process.start()
-        self.handed = 0
 
     def add(self, record: dict) -> None:
         """Draw the formulas a report of ``record`` (a part of results.json: {"claims": [...]}, ...)
@@ -43,7 +42,6 @@ class Predrawer:
             return
         try:
             self._queue.put(record)
-            self.handed += 1
         except Exception:  # noqa: BLE001 - a record that cannot be sent is drawn with the PDF
             pass
 
@@ -110,10 +108,10 @@ def _serve(queue, out_dir: Path, parent: int) -> None:
 def draw_record(record: dict, out_dir: Path, seen: set | None = None) -> list:
     """Draw (into the disk cache) the formulas a report of ``record`` asks for, the longest first,
     less those in ``seen`` (which gets them); returns their keys (latex, display, width)."""
-    from .pdf import _first_pass, formula_layout
+    from .pdf import _first_pass, formula_layout, longest_first
     seen = set() if seen is None else seen
     _, wanted = _first_pass(record, out_dir)
-    keys = sorted(set(wanted) - seen, key=lambda k: (-len(k[0]), k[0], k[1], k[2] or 0))
+    keys = longest_first(set(wanted) - seen)
     for key in keys:
         formula_layout(*key)
         seen.add(key)
