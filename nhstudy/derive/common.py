@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cache
 
 import sympy as sp
 
@@ -10,7 +11,7 @@ from ..input.budget import fast_ops, working_on  # noqa: F401 (fast_ops: the der
 from ..input.calculus import (Calculus, _nodes_exceed, elimination_subs, parameter_subs,  # noqa: F401
                              time_derivative)
 
-__all__ = ["Reduced", "reduce_model", "tidy", "once", "time_derivative", "elimination_subs", "parameter_subs", "Calculus",
+__all__ = ["Reduced", "reduce_model", "tidy", "time_derivative", "elimination_subs", "parameter_subs", "Calculus",
            "bracket_applicability"]
 
 
@@ -164,18 +165,6 @@ def _factor_terms(expr):
     return _keep_coeff(cont, _keep_coeff(coeff, factors * numer, clear=False), clear=False, sign=True)
 
 
-def once(function):
-    """``function`` of one hashable argument, computed once per distinct argument (equal entries of a
-    matrix, such as the two halves of a symmetric mass matrix, are tidied once)."""
-    memo = {}
-
-    def cached(arg):
-        if arg not in memo:
-            memo[arg] = function(arg)
-        return memo[arg]
-    return cached
-
-
 def tidy(expr, limit: int = 400):
     """A readable, exactly equal form, cheaply: the smallest of the expression itself, its expansion
     with sin^2 = 1 - cos^2 applied, and (for rational functions) the cancelled form of that.
@@ -184,7 +173,7 @@ def tidy(expr, limit: int = 400):
     used; expressions above ``limit`` operations are returned as they are."""
     expr = sp.sympify(expr)
     if isinstance(expr, sp.MatrixBase):
-        return expr.applyfunc(once(lambda e: tidy(e, limit)))
+        return expr.applyfunc(cache(lambda e: tidy(e, limit)))     # equal entries tidied once
     if expr.is_Atom:
         return expr
     if _nodes_exceed(expr, 2 * limit) or fast_ops(expr) > limit:

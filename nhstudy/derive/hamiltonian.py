@@ -7,10 +7,12 @@ In the shared form (p = M u, so p' = M u' + (dM/dt) u):
 """
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 
 from ..input.expr import sym
-from .common import Calculus, once, reduce_model, tidy, time_derivative
+from .common import Calculus, reduce_model, tidy, time_derivative
 from .equations import NotApplicable
 from .lagrange import equations_from_reduced
 from .sizes import coupled_blocks
@@ -48,7 +50,7 @@ def calculate_hamiltonian(model):
     if any(calc.diff(Mse[i][j], uk) != 0 for i in range(n) for j in range(n) for uk in u):
         raise NotApplicable("the Lagrangian is not quadratic in the velocities; this Legendre transform "
                             "assumes L = 1/2 u^T M(q) u + p0(q)^T u + L0(q)")
-    entry = once(lambda e: tidy(calc.back(e)))      # symmetric: each pair converted and tidied once
+    entry = cache(lambda e: tidy(calc.back(e)))      # symmetric: each pair converted and tidied once
     M = sp.Matrix([[entry(Mse[i][j]) for j in range(n)] for i in range(n)])
     # the part of p linear-free in u (from terms of L linear in u, e.g. moving frames)
     zero = {ui: 0 for ui in u}

@@ -1,11 +1,13 @@
 """Lagrange–d'Alembert equations with multipliers: M(q) q'' = f(q, q', t) + A(q)^T lambda."""
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 
 from ..input.expr import TIME
 from ..input.budget import working_on
-from .common import Calculus, _affordable, once, reduce_model, tidy
+from .common import Calculus, _affordable, reduce_model, tidy
 from .equations import Equations
 from .kane import inertia_terms
 
@@ -62,7 +64,7 @@ def calculate_lagrange_dalembert(model) -> Equations:
     Ls = calc.to(L)
     with working_on("differentiating the Lagrangian for the mass matrix"):
         p = [calc.diff(Ls, ui) for ui in u]
-        entry = once(lambda e: tidy(calc.back(e)))      # M is symmetric: each pair converted and tidied once
+        entry = cache(lambda e: tidy(calc.back(e)))      # M is symmetric: each pair converted and tidied once
         M = sp.Matrix([[entry(calc.diff(pi, uj)) for uj in u] for pi in p])
     f = []
     expand = calc.expand if _affordable(L, len(q) + 1) else (lambda e: e)
@@ -75,6 +77,6 @@ def calculate_lagrange_dalembert(model) -> Equations:
     if red.elements:
         with working_on("the inertia terms of the bodies"):
             Mb, fb = inertia_terms(red.elements, q, u)
-            M = (M + Mb).applyfunc(once(tidy))      # symmetric: each pair tidied once
+            M = (M + Mb).applyfunc(cache(tidy))      # symmetric: each pair tidied once
             f = (f + fb).applyfunc(tidy)
     return equations_from_reduced(red, "lagrange_dalembert", M, f)
